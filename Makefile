@@ -1,0 +1,40 @@
+# Two commands do everything on a fresh machine: `make demo` and `make test`.
+# Each creates .venv from the lock when it is missing.
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: demo test venv check lock clean bench
+
+$(STAMP): requirements.lock pyproject.toml
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.lock
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	@touch $(STAMP)
+
+venv: $(STAMP)
+
+demo: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m course demo
+
+test: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m pytest -q
+
+check: $(STAMP)
+	MPLBACKEND=Agg $(PY) -m course check
+
+bench: $(STAMP)
+	MPLBACKEND=Agg $(PY) benchmarks/grading.py
+	MPLBACKEND=Agg $(PY) benchmarks/sim.py
+
+# Re-pin every dependency after editing requirements.in.
+lock:
+	$(PY) -m pip install --quiet -r requirements.in
+	$(PY) -m pip freeze --exclude-editable > requirements.lock
+	echo "wheel==$$($(PY) -c "import importlib.metadata as m; print(m.version('wheel'))")" >> requirements.lock
+	echo "setuptools==$$($(PY) -c 'import setuptools; print(setuptools.__version__)')" >> requirements.lock
+	sort -f requirements.lock -o requirements.lock
+
+clean:
+	rm -rf build dist .pytest_cache
