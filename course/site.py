@@ -1,0 +1,226 @@
+"""Render the chapter notebooks, executed, into a static site that opens offline.
+
+Math is converted to MathML at build time (browsers render it natively), figures are embedded
+as data URIs, and no page loads anything from the network.
+"""
+from __future__ import annotations
+
+import concurrent.futures
+import html
+import os
+import re
+from pathlib import Path
+
+import nbformat
+
+__all__ = ["chapter_paths", "chapter_title", "execute_notebook", "render_chapter", "build_site"]
+
+ROOT = Path(__file__).resolve().parents[1]
+_WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
+_DISPLAY_MATH = re.compile(r"\$\$(.+?)\$\$", re.S)
+_INLINE_MATH = re.compile(r"(?<![\\$])\$(?!\$)([^$\n]+?)(?<!\\)\$")
+_CSS = """
+body{font-family:system-ui,-apple-system,"Segoe UI",sans-serif;max-width:56rem;margin:0 auto;padding:1rem 1.5rem;line-height:1.5;color:#1d2329}
+nav.kit{display:flex;gap:1.5rem;border-bottom:1px solid #d5dbe0;padding:.5rem 0 .75rem;margin-bottom:1rem}
+nav.kit a{color:#1f5fa8;text-decoration:none} nav.kit a:hover{text-decoration:underline}
+ol.toc li{margin:.35rem 0} .note{color:#5b6670;font-size:.9rem}
+"""
+
+
+def chapter_paths(chapters_dir=None):
+    """Return the chapter notebooks in reading order.
+
+    Parameters
+    ----------
+    chapters_dir : path-like, optional
+        Folder of ``NN-topic.ipynb`` files; the kit's ``chapters/`` by default.
+
+    Returns
+    -------
+    list of pathlib.Path
+
+    Examples
+    --------
+    >>> all(p.suffix == ".ipynb" for p in chapter_paths())
+    True
+    """
+    folder = Path(chapters_dir) if chapters_dir else ROOT / "chapters"
+    return sorted(p for p in folder.glob("*.ipynb") if not p.name.startswith("."))
+
+
+def chapter_title(nb, fallback="Untitled chapter"):
+    """Return the text of the first level-1 heading of a notebook.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+    fallback : str
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("# Closed loops\\ntext")])
+    >>> chapter_title(nb)
+    'Closed loops'
+    """
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            for line in cell.source.splitlines():
+                if line.startswith("# "):
+                    return line[2:].strip()
+    return fallback
+
+
+def execute_notebook(path, timeout=300):
+    """Execute a notebook in its own folder with a fresh kernel and return it with outputs.
+
+    Parameters
+    ----------
+    path : path-like
+    timeout : float
+        Seconds allowed per cell.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+    """
+    from nbclient import NotebookClient
+
+    path = Path(path)
+    nb = nbformat.read(path, as_version=4)
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    NotebookClient(nb, timeout=timeout, kernel_name="python3",
+                   resources={"metadata": {"path": str(path.parent)}}).execute()
+    return nb
+
+
+def _latex_to_mathml(latex, display):
+    import latex2mathml.converter
+
+    try:
+        return latex2mathml.converter.convert(latex.strip(), display="block" if display else "inline")
+    except Exception:  # an unsupported macro should not break the page: show the source instead
+        return f"<code>{html.escape(latex)}</code>"
+
+
+def _math_to_mathml(markdown_text):
+    text = _DISPLAY_MATH.sub(lambda m: "\n\n" + _latex_to_mathml(m.group(1), True) + "\n\n", markdown_text)
+    return _INLINE_MATH.sub(lambda m: _latex_to_mathml(m.group(1), False), text)
+
+
+def _prepare_for_static(nb):
+    nb = nbformat.from_dict(nb)  # a copy: the caller's notebook is left as it was
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            cell.source = _math_to_mathml(cell.source)
+        elif cell.cell_type == "code":
+            kept = []
+            for out in cell.get("outputs", []):
+                if _WIDGET_MIME in out.get("data", {}):
+                    kept.append(nbformat.v4.new_output(
+                        "display_data", data={"text/html": '<p class="note">(interactive widget: open this '
+                                                           "chapter in JupyterLab to use it)</p>"}))
+                else:
+                    kept.append(out)
+            cell.outputs = kept
+    nb.metadata.pop("widgets", None)
+    return nb
+
+
+def render_chapter(nb, nav_html=""):
+    """Return a self-contained HTML page for an executed notebook.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        Notebook with outputs.
+    nav_html : str
+        Navigation links placed at the top of the page.
+
+    Returns
+    -------
+    str
+    """
+    from nbconvert import HTMLExporter
+
+    exporter = HTMLExporter(template_name="lab")
+    exporter.mathjax_url = ""  # math is already MathML; nothing is fetched
+    body, _ = exporter.from_notebook_node(_prepare_for_static(nb),
+                                          resources={"metadata": {"name": chapter_title(nb)}})
+    # nbconvert pulls require.js and MathJax from a CDN; offline they are dead weight.
+    body = re.sub(r"<script\b[^>]*>(?:(?!</script>).)*?(?:https?://|MathJax)(?:(?!</script>).)*?</script>", "",
+                  body, flags=re.S)
+    body = re.sub(r'<script[^>]*\bsrc="(?:https?://[^"]*)?"[^>]*>\s*</script>', "", body)
+    body = re.sub(r"<!--\s*(?:Load mathjax|MathJax configuration|End of mathjax configuration)\s*-->", "", body)
+    header = f"<style>{_CSS}</style>{nav_html}"
+    if re.search(r"<body[^>]*>", body):
+        return re.sub(r"(<body[^>]*>)", lambda m: m.group(1) + header, body, count=1)
+    return header + body
+
+
+def _execute_and_render(path, index_name, prev_page, next_page, out_dir, execute):
+    nb = execute_notebook(path) if execute else nbformat.read(path, as_version=4)
+    links = [f'<a href="{index_name}">Contents</a>']
+    if prev_page:
+        links.append(f'<a href="{prev_page}">&larr; Previous</a>')
+    if next_page:
+        links.append(f'<a href="{next_page}">Next &rarr;</a>')
+    page = Path(out_dir) / (path.stem + ".html")
+    page.write_text(render_chapter(nb, f'<nav class="kit">{"".join(links)}</nav>'), encoding="utf-8")
+    return path.stem, chapter_title(nb, path.stem), page
+
+
+def build_site(out_dir=None, chapters_dir=None, execute=True, jobs=2, progress=None):
+    """Execute every chapter and write ``index.html`` plus one page per chapter.
+
+    Parameters
+    ----------
+    out_dir : path-like, optional
+        Destination; ``build/site`` by default.
+    chapters_dir : path-like, optional
+        Where the chapter notebooks are.
+    execute : bool
+        Run the notebooks first (figures are produced by execution; stored notebooks have no outputs).
+    jobs : int
+        Chapters executed at once (each in its own kernel process).
+    progress : callable, optional
+        Called with the chapter name after each page is written.
+
+    Returns
+    -------
+    pathlib.Path
+        The index page.
+    """
+    out = Path(out_dir) if out_dir else ROOT / "build" / "site"
+    out.mkdir(parents=True, exist_ok=True)
+    paths = chapter_paths(chapters_dir)
+    pages = [p.stem + ".html" for p in paths]
+    entries = {}
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futures = {
+            pool.submit(_execute_and_render, p, "index.html", pages[i - 1] if i else None,
+                        pages[i + 1] if i + 1 < len(pages) else None, out, execute): p
+            for i, p in enumerate(paths)
+        }
+        for fut in concurrent.futures.as_completed(futures):
+            stem, title, _ = fut.result()
+            entries[stem] = title
+            if progress:
+                progress(stem)
+    items = "\n".join(f'<li><a href="{html.escape(s)}.html">{html.escape(entries[s])}</a></li>'
+                      for s in sorted(entries))
+    index = out / "index.html"
+    index.write_text(
+        "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">"
+        "<title>Feedback control and robotics: chapters</title>"
+        f"<style>{_CSS}</style></head><body>"
+        "<h1>Feedback control and robotics</h1>"
+        "<p>The chapters of the course kit, executed when this site was built. Each page is self-contained "
+        "and opens without a network connection; the interactive widgets work when the notebook is opened "
+        "in JupyterLab.</p>"
+        f"<ol class=\"toc\">{items}</ol></body></html>",
+        encoding="utf-8")
+    return index
