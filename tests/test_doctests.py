@@ -1,0 +1,27 @@
+"""The Examples sections of the library's docstrings run and give what they show."""
+import doctest
+import importlib
+import pkgutil
+
+import pytest
+
+import course
+import sim
+
+
+def _modules():
+    names = []
+    for pkg in (course, sim):
+        for info in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + "."):
+            if ".commands." in info.name or info.name.endswith("__main__"):
+                continue
+            names.append(info.name)
+    return sorted(names)
+
+
+@pytest.mark.parametrize("name", _modules())
+def test_docstring_examples(name, monkeypatch):
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    module = importlib.import_module(name)
+    result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE, verbose=False)
+    assert result.failed == 0, f"{name}: {result.failed} docstring example(s) failed"
