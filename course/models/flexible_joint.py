@@ -1,0 +1,643 @@
+"""Flexible joint (link and motor coupled by a spring): pole placement by identification and LQR.
+
+The joint is two inertias joined by a torsion spring. The link (inertia ``m``, position ``q``)
+is pulled by the spring only; the motor (inertia ``b``, position ``theta``) is driven by the
+torque ``u``::
+
+    m q''     = -d_q q'         + k (theta - q)
+    b theta'' = -d_theta theta' - k (theta - q) + u
+
+With the state ``x = [q, q', theta, theta']`` this is ``x' = A x + B u`` with
+``B = [0, 0, 0, 1/b]^T``.
+
+Sign convention
+---------------
+Every gain in the kit follows ``u = -K x`` (python-control's convention), so the closed loop is
+``A - B K``. The thesis writes its state feedback with gains ``alpha`` such that the closed loop is
+``A + B alpha`` (its characteristic polynomial, eq. 12.12, only follows with that sign). The two are
+related by ``alpha = -K``; :func:`thesis_alpha` converts. The thesis's LQR result (eq. 13.11) is
+already written as ``u = -K x``.
+
+The second-order mass-spring-damper used to introduce both methods is :class:`MassSpringDamper`.
+"""
+from __future__ import annotations
+
+import dataclasses
+from functools import lru_cache
+
+import control as ct
+import numpy as np
+import scipy.linalg
+import sympy as sp
+
+__all__ = [
+    "TABLE_12_1",
+    "TABLE_12_1_TARGET",
+    "TABLE_13_1_Q",
+    "TABLE_13_1_R",
+    "TABLE_13_1_INPUT_COSTS",
+    "STIFFNESS_RANGE",
+    "FlexibleJoint",
+    "MassSpringDamper",
+    "characteristic_polynomial_coefficients",
+    "identification_jacobian_symbolic",
+    "two_oscillator_coefficients",
+    "two_oscillator_poles",
+    "thesis_alpha",
+    "sort_poles",
+]
+
+#: Plant parameters of the thesis's Table 12.1 (SI units: kg m^2, Nm/rad, Nm s/rad).
+TABLE_12_1 = {"m": 4e-7, "b": 2e-3, "k": 0.605, "d_q": 0.0012, "d_theta": 0.0012}
+
+#: Target dynamics of Table 12.1: two damped oscillators (rad/s and dimensionless).
+TABLE_12_1_TARGET = {"omega1": 100.0, "omega2": 30.0, "xi1": 0.7, "xi2": 0.7}
+
+#: State cost of the thesis's LQR design (eq. 13.9, Table 13.1).
+TABLE_13_1_Q = np.diag([10.0, 0.01, 1.0, 0.01])
+
+#: Input cost of eq. 13.10.
+TABLE_13_1_R = 0.01
+
+#: The three input costs simulated in Table 13.1 / Fig. 13.2.
+TABLE_13_1_INPUT_COSTS = (1e-4, 1e-2, 1.0)
+
+#: Range of spring stiffness (Nm/rad) swept in the thesis's Figs. 12.3 and 12.4.
+STIFFNESS_RANGE = (0.43, 1.15)
+
+
+def _as_gain_row(K, n):
+    K = np.asarray(K, dtype=float).reshape(-1)
+    if K.shape != (n,):
+        raise ValueError(f"expected {n} state-feedback gains, got an array of shape {np.shape(K)}")
+    return K
+
+
+def sort_poles(poles):
+    """Return poles sorted by real part, then imaginary part (a stable order for tables and tests).
+
+    Parameters
+    ----------
+    poles : array_like of complex
+
+    Returns
+    -------
+    numpy.ndarray of complex
+
+    Examples
+    --------
+    >>> sort_poles([-1 + 1j, -3, -1 - 1j])
+    array([-3.+0.j, -1.-1.j, -1.+1.j])
+    """
+    p = np.asarray(poles, dtype=complex).reshape(-1)
+    return p[np.lexsort((p.imag, p.real))]
+
+
+def thesis_alpha(K):
+    """Convert kit gains (``u = -K x``) into the thesis's gains ``alpha`` (closed loop ``A + B alpha``).
+
+    Parameters
+    ----------
+    K : array_like
+        Gains in the kit's convention.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``-K`` as a flat array.
+
+    Examples
+    --------
+    >>> thesis_alpha([1.0, -2.0])
+    array([-1.,  2.])
+    """
+    return -np.asarray(K, dtype=float).reshape(-1)
+
+
+def two_oscillator_coefficients(omega1, omega2, xi1, xi2):
+    """Coefficients of ``(s^2 + 2 xi1 omega1 s + omega1^2)(s^2 + 2 xi2 omega2 s + omega2^2)``.
+
+    Parameters
+    ----------
+    omega1, omega2 : float
+        Undamped natural frequencies of the two target oscillators (rad/s).
+    xi1, xi2 : float
+        Their damping ratios.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``[c0, c1, c2, c3]``, the coefficients of ``s^0 ... s^3`` of the monic quartic
+        (ascending powers, the order the thesis uses in eqs. 12.12 and 12.14).
+
+    Examples
+    --------
+    >>> two_oscillator_coefficients(1.0, 2.0, 0.5, 0.25)
+    array([4., 5., 6., 2.])
+    """
+    quartic = np.polymul([1.0, 2.0 * xi1 * omega1, omega1 ** 2], [1.0, 2.0 * xi2 * omega2, omega2 ** 2])
+    return quartic[:0:-1].copy()
+
+
+def two_oscillator_poles(omega1, omega2, xi1, xi2):
+    """Poles of the two target oscillators, sorted with :func:`sort_poles`.
+
+    Each oscillator contributes ``-xi omega +/- omega sqrt(xi^2 - 1)``.
+
+    Parameters
+    ----------
+    omega1, omega2, xi1, xi2 : float
+        As in :func:`two_oscillator_coefficients`.
+
+    Returns
+    -------
+    numpy.ndarray of complex, shape (4,)
+
+    Examples
+    --------
+    >>> two_oscillator_poles(1.0, 2.0, 1.0, 1.0).real
+    array([-2., -2., -1., -1.])
+    """
+    poles = []
+    for omega, xi in ((omega1, xi1), (omega2, xi2)):
+        root = omega * np.sqrt(complex(xi ** 2 - 1.0))
+        poles += [-xi * omega + root, -xi * omega - root]
+    return sort_poles(poles)
+
+
+@lru_cache(maxsize=None)
+def _symbolic_closed_loop(convention):
+    m, b, k, d_q, d_theta, s = sp.symbols("m b k d_q d_theta s", positive=True)
+    gains = sp.symbols("K1:5")
+    A = sp.Matrix([[0, 1, 0, 0], [-k / m, -d_q / m, k / m, 0], [0, 0, 0, 1], [k / b, 0, -k / b, -d_theta / b]])
+    B = sp.Matrix([0, 0, 0, 1 / b])
+    sign = -1 if convention == "u=-Kx" else 1
+    closed = A + sign * B * sp.Matrix([gains])
+    poly = sp.Poly(sp.expand((s * sp.eye(4) - closed).det()), s)
+    coeffs = [sp.simplify(c) for c in reversed(poly.all_coeffs())]  # ascending: c0 ... c4 (= 1)
+    return (m, b, k, d_q, d_theta), gains, coeffs[:4]
+
+
+def characteristic_polynomial_coefficients(gains=None, params=None, convention="u=-Kx"):
+    """Coefficients of the closed-loop characteristic polynomial, derived symbolically with sympy.
+
+    ``det(s I - A_cl) = s^4 + c3 s^3 + c2 s^2 + c1 s + c0``, with ``A_cl = A - B K`` (kit
+    convention) or ``A + B alpha`` (``convention="u=+alpha x"``, the thesis's eq. 12.12).
+
+    Parameters
+    ----------
+    gains : sequence of 4 numbers or sympy expressions, optional
+        The feedback gains; symbols ``K1 ... K4`` when omitted.
+    params : dict, optional
+        Values for ``m, b, k, d_q, d_theta`` (keys as in :data:`TABLE_12_1`); symbols when omitted.
+    convention : {"u=-Kx", "u=+alpha x"}
+        Sign of the feedback.
+
+    Returns
+    -------
+    list of sympy.Expr
+        ``[c0, c1, c2, c3]`` (ascending powers of s).
+
+    Examples
+    --------
+    >>> c = characteristic_polynomial_coefficients()
+    >>> c[3]
+    K4/b + d_q/m + d_theta/b
+    >>> c0 = characteristic_polynomial_coefficients(convention="u=+alpha x")[0]
+    >>> sp.factor(c0)
+    -k*(K1 + K3)/(b*m)
+    """
+    if convention not in ("u=-Kx", "u=+alpha x"):
+        raise ValueError(f"convention must be 'u=-Kx' or 'u=+alpha x', got {convention!r}")
+    symbols, gain_symbols, coeffs = _symbolic_closed_loop(convention)
+    subs = {}
+    if gains is not None:
+        gains = list(np.asarray(gains, dtype=object).reshape(-1))
+        if len(gains) != 4:
+            raise ValueError(f"expected 4 gains, got {len(gains)}")
+        subs.update(dict(zip(gain_symbols, gains)))
+    if params is not None:
+        names = ("m", "b", "k", "d_q", "d_theta")
+        subs.update({sym: params[name] for sym, name in zip(symbols, names)})
+    return [sp.expand(c.subs(subs)) if subs else sp.expand(c) for c in coeffs]
+
+
+def identification_jacobian_symbolic(convention="u=-Kx"):
+    """Jacobian of the characteristic coefficients with respect to the gains, from sympy.
+
+    The coefficients are affine in the gains, so this matrix is the ``J`` of the linear system
+    ``J gamma = mu`` (the thesis's eq. 12.16 for ``convention="u=+alpha x"``).
+
+    Parameters
+    ----------
+    convention : {"u=-Kx", "u=+alpha x"}
+
+    Returns
+    -------
+    sympy.Matrix, shape (4, 4)
+        Row i holds the derivatives of ``c_i`` (ascending powers).
+
+    Examples
+    --------
+    >>> J = identification_jacobian_symbolic()
+    >>> sp.factor(J.det())
+    k**2/(b**4*m**2)
+    """
+    _, gain_symbols, _ = _symbolic_closed_loop(convention)
+    coeffs = characteristic_polynomial_coefficients(convention=convention)
+    return sp.Matrix(coeffs).jacobian(sp.Matrix(gain_symbols))
+
+
+@dataclasses.dataclass(frozen=True)
+class FlexibleJoint:
+    """Fourth-order flexible joint: link inertia ``m``, motor inertia ``b``, spring ``k``.
+
+    Parameters
+    ----------
+    m : float
+        Link inertia (kg m^2).
+    b : float
+        Motor inertia (kg m^2).
+    k : float
+        Spring stiffness (Nm/rad).
+    d_q : float
+        Link viscous damping (Nm s/rad).
+    d_theta : float
+        Motor viscous damping (Nm s/rad).
+
+    Examples
+    --------
+    >>> joint = FlexibleJoint.table_12_1()
+    >>> joint.B.ravel()
+    array([  0.,   0.,   0., 500.])
+    >>> bool(np.allclose(joint.A @ [1, 0, 1, 0], 0))   # equal positions at rest: no spring torque
+    True
+    """
+
+    m: float = TABLE_12_1["m"]
+    b: float = TABLE_12_1["b"]
+    k: float = TABLE_12_1["k"]
+    d_q: float = TABLE_12_1["d_q"]
+    d_theta: float = TABLE_12_1["d_theta"]
+
+    def __post_init__(self):
+        for name in ("m", "b", "k"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be positive, got {getattr(self, name)!r}")
+
+    # -- construction ---------------------------------------------------------------------
+    @classmethod
+    def table_12_1(cls, **changes):
+        """The plant of the thesis's Table 12.1, optionally with some parameters changed.
+
+        Examples
+        --------
+        >>> FlexibleJoint.table_12_1(k=0.6).k
+        0.6
+        """
+        return cls(**{**TABLE_12_1, **changes})
+
+    def with_parameters(self, **changes):
+        """A copy with some parameters changed (for a plant that differs from the design model).
+
+        Examples
+        --------
+        >>> FlexibleJoint.table_12_1().with_parameters(d_q=0.0).d_q
+        0.0
+        """
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def parameters(self):
+        """The parameters as a dict (keys as in :data:`TABLE_12_1`)."""
+        return dataclasses.asdict(self)
+
+    # -- matrices ---------------------------------------------------------------------------
+    @property
+    def A(self):
+        """State matrix for ``x = [q, q', theta, theta']`` (4 x 4)."""
+        m, b, k, d_q, d_t = self.m, self.b, self.k, self.d_q, self.d_theta
+        return np.array([[0.0, 1.0, 0.0, 0.0],
+                         [-k / m, -d_q / m, k / m, 0.0],
+                         [0.0, 0.0, 0.0, 1.0],
+                         [k / b, 0.0, -k / b, -d_t / b]])
+
+    @property
+    def B(self):
+        """Input matrix (4 x 1): the torque acts on the motor, ``[0, 0, 0, 1/b]^T``."""
+        return np.array([[0.0], [0.0], [0.0], [1.0 / self.b]])
+
+    def state_space(self):
+        """Open-loop ``control.StateSpace`` with the full state as output."""
+        return ct.ss(self.A, self.B, np.eye(4), np.zeros((4, 1)))
+
+    def open_loop_poles(self):
+        """Eigenvalues of ``A`` (one is zero: the joint can rest at any angle)."""
+        return sort_poles(np.linalg.eigvals(self.A))
+
+    def closed_loop_A(self, K):
+        """Closed-loop state matrix ``A - B K`` for the feedback ``u = -K x``.
+
+        Parameters
+        ----------
+        K : array_like, 4 gains
+
+        Returns
+        -------
+        numpy.ndarray, shape (4, 4)
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint.table_12_1()
+        >>> bool(np.allclose(joint.closed_loop_A([0, 0, 0, 0]), joint.A))
+        True
+        """
+        K = _as_gain_row(K, 4)
+        return self.A - self.B @ K[None, :]
+
+    def closed_loop_poles(self, K):
+        """Poles of this plant under ``u = -K x`` (sorted with :func:`sort_poles`)."""
+        return sort_poles(np.linalg.eigvals(self.closed_loop_A(K)))
+
+    def characteristic_coefficients(self, K):
+        """Numeric ``[c0, c1, c2, c3]`` of ``det(sI - A + B K)`` (closed form of the sympy result)."""
+        K1, K2, K3, K4 = _as_gain_row(K, 4)
+        m, b, k, d_q, d_t = self.m, self.b, self.k, self.d_q, self.d_theta
+        mb = m * b
+        return np.array([k * (K1 + K3) / mb,
+                         (k * (K2 + K4) + d_q * K3 + k * (d_q + d_t)) / mb,
+                         (m * K3 + d_q * K4 + k * (m + b) + d_q * d_t) / mb,
+                         (m * K4 + b * d_q + m * d_t) / mb])
+
+    # -- pole placement by identification ---------------------------------------------------
+    def identification_system(self, omega1, omega2, xi1, xi2):
+        """The linear system ``J K = mu`` whose solution places the poles on two oscillators.
+
+        The closed-loop coefficients are affine in the gains, ``c(K) = J K + c(0)``; matching them to
+        the target coefficients ``c*`` gives ``mu = c* - c(0)``.
+
+        Parameters
+        ----------
+        omega1, omega2 : float
+            Natural frequencies of the target oscillators (rad/s).
+        xi1, xi2 : float
+            Damping ratios of the target oscillators.
+
+        Returns
+        -------
+        J : numpy.ndarray, shape (4, 4)
+            Upper-triangular, ``det J = k^2 / (m^2 b^4)``.
+        mu : numpy.ndarray, shape (4,)
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint(m=1.0, b=1.0, k=1.0, d_q=0.0, d_theta=0.0)
+        >>> J, mu = joint.identification_system(1.0, 1.0, 1.0, 1.0)
+        >>> float(np.linalg.det(J))
+        1.0
+        """
+        m, b, k, d_q = self.m, self.b, self.k, self.d_q
+        J = (k / (m * b)) * np.array([[1.0, 0.0, 1.0, 0.0],
+                                      [0.0, 1.0, d_q / k, 1.0],
+                                      [0.0, 0.0, m / k, d_q / k],
+                                      [0.0, 0.0, 0.0, m / k]])
+        mu = two_oscillator_coefficients(omega1, omega2, xi1, xi2) - self.characteristic_coefficients(np.zeros(4))
+        return J, mu
+
+    def pole_placement_gains(self, omega1, omega2, xi1, xi2):
+        """Gains that make the closed loop behave like two damped harmonic oscillators.
+
+        Solves :meth:`identification_system` for ``K`` (``u = -K x``).
+
+        Parameters
+        ----------
+        omega1, omega2 : float
+            Natural frequencies of the target oscillators (rad/s).
+        xi1, xi2 : float
+            Damping ratios of the target oscillators.
+
+        Returns
+        -------
+        numpy.ndarray, shape (4,)
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint.table_12_1()
+        >>> K = joint.pole_placement_gains(100, 30, 0.7, 0.7)
+        >>> bool(np.allclose(joint.closed_loop_poles(K), two_oscillator_poles(100, 30, 0.7, 0.7)))
+        True
+        """
+        J, mu = self.identification_system(omega1, omega2, xi1, xi2)
+        return np.linalg.solve(J, mu)
+
+    # -- LQR --------------------------------------------------------------------------------
+    def lqr_gains(self, Q, R):
+        """Optimal gains of the infinite-horizon LQR, ``u = -K x`` (python-control's ``lqr``).
+
+        Parameters
+        ----------
+        Q : array_like, shape (4, 4)
+            State cost (symmetric, positive semi-definite).
+        R : float or array_like, shape (1, 1)
+            Input cost (positive).
+
+        Returns
+        -------
+        numpy.ndarray, shape (4,)
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint.table_12_1()
+        >>> K = joint.lqr_gains(TABLE_13_1_Q, TABLE_13_1_R)
+        >>> bool(np.all(joint.closed_loop_poles(K).real < 0))
+        True
+        """
+        K, _, _ = ct.lqr(self.A, self.B, np.asarray(Q, dtype=float), np.atleast_2d(float(np.squeeze(R))))
+        return np.asarray(K, dtype=float).reshape(-1)
+
+    def riccati_solution(self, Q, R):
+        """The stabilising solution ``S`` of ``S A + A^T S - S B R^-1 B^T S + Q = 0`` (scipy)."""
+        return scipy.linalg.solve_continuous_are(self.A, self.B, np.asarray(Q, dtype=float),
+                                                 np.atleast_2d(float(np.squeeze(R))))
+
+    def riccati_residual(self, S, Q, R):
+        """Left-hand side of the algebraic Riccati equation for a candidate ``S`` (zero at the solution)."""
+        S = np.asarray(S, dtype=float)
+        Rinv = 1.0 / float(np.squeeze(R))
+        return S @ self.A + self.A.T @ S - Rinv * S @ self.B @ self.B.T @ S + np.asarray(Q, dtype=float)
+
+    # -- responses --------------------------------------------------------------------------
+    def setpoint_response(self, K, q_des, t, plant=None):
+        """Response to a set point ``q_des`` for link and motor under ``u = -K (x - x_des)``.
+
+        At rest with both positions at ``q_des`` the spring is relaxed, so no feedforward is needed.
+
+        Parameters
+        ----------
+        K : array_like, 4 gains
+        q_des : float
+            Desired position (rad).
+        t : array_like
+            Time points (s), increasing, starting at 0.
+        plant : FlexibleJoint, optional
+            The real plant when it differs from this design model.
+
+        Returns
+        -------
+        x : numpy.ndarray, shape (len(t), 4)
+            States ``[q, q', theta, theta']``.
+        u : numpy.ndarray, shape (len(t),)
+            Motor torque (Nm).
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint.table_12_1()
+        >>> K = joint.lqr_gains(TABLE_13_1_Q, 1.0)
+        >>> x, u = joint.setpoint_response(K, 1.0, np.linspace(0, 1.0, 201))
+        >>> round(float(x[-1, 0]), 3), abs(round(float(u[-1]), 3))
+        (1.0, 0.0)
+        """
+        plant = self if plant is None else plant
+        K = _as_gain_row(K, 4)
+        t = np.asarray(t, dtype=float)
+        x_des = np.array([q_des, 0.0, q_des, 0.0])
+        e0 = -x_des  # error x - x_des starts at -x_des; the error obeys the closed-loop dynamics
+        Acl = plant.closed_loop_A(K)
+        # exact solution of the linear ODE at each time point (no step-size choice involved)
+        errors = np.array([scipy.linalg.expm(Acl * ti) @ e0 for ti in t])
+        x = errors + x_des
+        u = -errors @ K
+        return x, u
+
+    def root_locus(self, K, parameter, values):
+        """Closed-loop poles as one plant parameter sweeps ``values``, the gains held at ``K``.
+
+        Parameters
+        ----------
+        K : array_like, 4 gains, or None
+            The controller; None gives the open-loop poles.
+        parameter : {"m", "b", "k", "d_q", "d_theta"}
+        values : array_like
+            Values of that parameter for the real plant.
+
+        Returns
+        -------
+        numpy.ndarray of complex, shape (len(values), 4)
+            Row i holds the sorted poles for ``values[i]``.
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint.table_12_1()
+        >>> joint.root_locus(None, "k", [0.5, 0.6]).shape
+        (2, 4)
+        """
+        if parameter not in TABLE_12_1:
+            raise ValueError(f"parameter must be one of {sorted(TABLE_12_1)}, got {parameter!r}")
+        K = np.zeros(4) if K is None else _as_gain_row(K, 4)
+        rows = [self.with_parameters(**{parameter: float(v)}).closed_loop_poles(K) for v in values]
+        return np.array(rows)
+
+
+@dataclasses.dataclass(frozen=True)
+class MassSpringDamper:
+    """Second-order mass-spring-damper ``m x'' = -d x' - k x + u``, state ``[x, x']``.
+
+    Parameters
+    ----------
+    m : float
+        Mass (kg).
+    k : float
+        Spring constant (N/m).
+    d : float
+        Viscous damping (N s/m).
+
+    Examples
+    --------
+    >>> MassSpringDamper(m=2.0, k=8.0, d=0.0).natural_frequency()
+    2.0
+    """
+
+    m: float = 1.0
+    k: float = 1.0
+    d: float = 0.1
+
+    @property
+    def A(self):
+        """State matrix (2 x 2)."""
+        return np.array([[0.0, 1.0], [-self.k / self.m, -self.d / self.m]])
+
+    @property
+    def B(self):
+        """Input matrix (2 x 1)."""
+        return np.array([[0.0], [1.0 / self.m]])
+
+    def natural_frequency(self):
+        """Undamped natural frequency of the uncontrolled system, sqrt(k/m) (rad/s)."""
+        return float(np.sqrt(self.k / self.m))
+
+    def damping_ratio(self):
+        """Damping ratio of the uncontrolled system, d / (2 sqrt(k m))."""
+        return float(self.d / (2.0 * np.sqrt(self.k * self.m)))
+
+    def pole_placement_gains(self, omega0, xi):
+        """Gains ``(alpha, beta)`` of ``u = -alpha x - beta x'`` that give an oscillator (omega0, xi).
+
+        Matching ``x'' + (d + beta)/m x' + (k + alpha)/m x`` with ``x'' + 2 xi omega0 x' + omega0^2 x``.
+
+        Parameters
+        ----------
+        omega0 : float
+            Target natural frequency (rad/s).
+        xi : float
+            Target damping ratio.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``[alpha, beta] = [m omega0^2 - k, 2 m xi omega0 - d]`` -- this is ``K`` of ``u = -K x``.
+
+        Examples
+        --------
+        >>> MassSpringDamper(m=1.0, k=1.0, d=0.5).pole_placement_gains(2.0, 0.5)
+        array([3. , 1.5])
+        """
+        return np.array([self.m * omega0 ** 2 - self.k, 2.0 * self.m * xi * omega0 - self.d])
+
+    def closed_loop_A(self, K):
+        """``A - B K`` for ``u = -K x``."""
+        K = _as_gain_row(K, 2)
+        return self.A - self.B @ K[None, :]
+
+    def closed_loop_poles(self, K):
+        """Sorted eigenvalues of :meth:`closed_loop_A`."""
+        return sort_poles(np.linalg.eigvals(self.closed_loop_A(K)))
+
+    def lqr_gains(self, Q, R):
+        """LQR gains ``K`` (``u = -K x``) for state cost ``Q`` (2 x 2) and input cost ``R``.
+
+        Examples
+        --------
+        >>> K = MassSpringDamper(m=1.0, k=0.0, d=0.0).lqr_gains(np.diag([1.0, 0.0]), 1.0)
+        >>> K.round(6)                  # double integrator: K = [1, sqrt(2)]
+        array([1.      , 1.414214])
+        """
+        K, _, _ = ct.lqr(self.A, self.B, np.asarray(Q, dtype=float), np.atleast_2d(float(np.squeeze(R))))
+        return np.asarray(K, dtype=float).reshape(-1)
+
+    def riccati_solution(self, Q, R):
+        """Stabilising solution of the algebraic Riccati equation (scipy)."""
+        return scipy.linalg.solve_continuous_are(self.A, self.B, np.asarray(Q, dtype=float),
+                                                 np.atleast_2d(float(np.squeeze(R))))
+
+    def initial_response(self, K, x0, t):
+        """States and input from ``x0`` under ``u = -K x`` at the times ``t`` (exact, by expm).
+
+        Returns
+        -------
+        x : numpy.ndarray, shape (len(t), 2)
+        u : numpy.ndarray, shape (len(t),)
+        """
+        K = _as_gain_row(K, 2)
+        Acl = self.closed_loop_A(K)
+        x = np.array([scipy.linalg.expm(Acl * ti) @ np.asarray(x0, dtype=float) for ti in np.asarray(t, float)])
+        return x, -x @ K
