@@ -1,0 +1,2 @@
+"""Lets ``pytest autograder/checks/labN.py --notebook X.ipynb`` grade one notebook (see autograder.pytest_plugin)."""
+from autograder.pytest_plugin import pytest_addoption, rng, student  # noqa: F401  (pytest finds them here)

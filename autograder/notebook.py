@@ -1,0 +1,190 @@
+"""Notebook side of the checks: ``check()`` for students, ``grade()`` for nbgrader test cells.
+
+``check()`` runs the lab's public checks against the functions defined in the calling
+notebook and prints a table. ``grade("name")`` is what a lab's test cell calls; it returns the
+points earned as a float (nbgrader gives partial credit for a float output) and writes nothing
+to stderr (nbgrader scores a cell 0 on any stderr output).
+
+The lab is found from, in order: the ``lab=`` argument, a global ``LAB`` in the notebook,
+``$COURSE_LAB``, the notebook folder's name, or the only lab whose checks exercise the function.
+"""
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import sys
+import textwrap
+import warnings
+from pathlib import Path
+
+from autograder import framework, runner
+
+__all__ = ["check", "grade", "format_table"]
+
+
+def _caller_globals(depth=2):
+    return sys._getframe(depth).f_globals
+
+
+def _find_lab(lab, ns, function=None):
+    if lab:
+        return lab
+    if isinstance(ns.get("LAB"), str):
+        return ns["LAB"]
+    if os.environ.get("COURSE_LAB"):
+        return os.environ["COURSE_LAB"]
+    here = Path.cwd().name
+    try:
+        runner.load_checks(here)
+        return here
+    except Exception:
+        pass
+    if function:
+        found = runner.find_lab_of(function)
+        if found:
+            return found
+    raise LookupError("could not tell which lab this notebook belongs to; call check(lab='labN') "
+                      "or define LAB = 'labN' in the first cell")
+
+
+def _student_id():
+    """The graded student's id: the grader's variable, nbgrader's folder layout, or the default."""
+    from course.seeding import current_student_id
+
+    if os.environ.get("COURSE_STUDENT_ID"):
+        return os.environ["COURSE_STUDENT_ID"]
+    cwd = Path.cwd()
+    # nbgrader autograde runs a submission in <course>/{submitted,autograded}/<student>/<lab>/
+    if len(cwd.parts) >= 3 and cwd.parent.parent.name in ("submitted", "autograded"):
+        return cwd.parent.name
+    return current_student_id()
+
+
+def format_table(results):
+    """Return the check table printed by :func:`check`.
+
+    Parameters
+    ----------
+    results : list of dict
+        Check records (see :func:`autograder.framework.run_check`).
+
+    Returns
+    -------
+    str
+    """
+    labels = {"passed": "passed", "failed": "FAILED", "not yet done": "not yet done", "missing": "missing",
+              "timeout": "TIMEOUT", "exception": "ERROR", "wrong type": "WRONG TYPE", "check error": "check error"}
+    rows = [("check", "function", "points", "result")]
+    for r in results:
+        rows.append((r["name"], ", ".join(r["functions"]), f"{r['points']:g}/{r['max_points']:g}",
+                     labels.get(r["status"], r["status"])))
+    widths = [max(len(row[i]) for row in rows) for i in range(4)]
+    lines = []
+    for j, row in enumerate(rows):
+        lines.append("  ".join(cell.ljust(w) for cell, w in zip(row, widths)).rstrip())
+        if j == 0:
+            lines.append("  ".join("-" * w for w in widths))
+    earned = sum(r["points"] for r in results)
+    total = sum(r["max_points"] for r in results)
+    lines.append(f"public checks: {earned:g}/{total:g} points")
+    notes = [r for r in results if r["message"] and r["status"] not in ("passed", "not yet done")]
+    if notes:
+        lines.append("")
+    for r in notes:
+        body = textwrap.fill(r["message"], width=100, initial_indent="    ", subsequent_indent="    ")
+        lines.append(f"{r['name']}:\n{body}")
+    return "\n".join(lines)
+
+
+def check(function=None, *, lab=None):
+    """Run the public checks of this lab (or of one function) against this notebook and print a table.
+
+    Parameters
+    ----------
+    function : str, optional
+        Only the checks of this student function.
+    lab : str, optional
+        The lab name, when it cannot be found from the notebook.
+
+    Returns
+    -------
+    None
+        The table is printed; functions not written yet show as "not yet done".
+    """
+    if os.environ.get(runner.GRADING_FLAG):
+        return None
+    ns = _caller_globals()
+    lab = _find_lab(lab, ns, function)
+    module = runner.load_checks(lab)
+    student = runner.NamespaceStudent(ns)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with contextlib.redirect_stdout(io.StringIO()):
+            results = framework.run_checks(module, student, lab=lab, student_id=_student_id(), hidden=False,
+                                           function=function)
+    if not results:
+        print(f"no public checks for {function!r} in {lab}" if function else f"no public checks in {lab}")
+        return None
+    print(format_table(results))
+    return None
+
+
+@contextlib.contextmanager
+def _silenced():
+    """Silence Python-level and file-descriptor-level stdout/stderr and all warnings."""
+    sink = io.StringIO()
+    saved = []
+    for fd in (1, 2):
+        try:
+            sys.stdout.flush() if fd == 1 else sys.stderr.flush()
+        except Exception:
+            pass
+        try:
+            saved.append((fd, os.dup(fd)))
+        except OSError:
+            continue
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        for fd, _ in saved:
+            os.dup2(devnull, fd)
+        with warnings.catch_warnings(), contextlib.redirect_stdout(sink), contextlib.redirect_stderr(sink):
+            warnings.simplefilter("ignore")
+            yield
+    finally:
+        for fd, copy in saved:
+            os.dup2(copy, fd)
+            os.close(copy)
+        os.close(devnull)
+
+
+def grade(function, hidden=False, *, lab=None):
+    """Return the points this notebook's ``function`` earns on the lab's public (or hidden) checks.
+
+    Used by nbgrader test cells. Prints nothing; never raises (a problem scores 0).
+
+    Parameters
+    ----------
+    function : str
+        The student function whose checks run.
+    hidden : bool, optional
+        Run the hidden checks instead of the public ones.
+    lab : str, optional
+
+    Returns
+    -------
+    float
+        Points earned.
+    """
+    if os.environ.get(runner.GRADING_FLAG):
+        return 0.0
+    ns = _caller_globals()
+    try:
+        with _silenced():
+            lab = _find_lab(lab, ns, function)
+            module = runner.load_checks(lab)
+            results = framework.run_checks(module, runner.NamespaceStudent(ns), lab=lab, student_id=_student_id(),
+                                           hidden=bool(hidden), function=function)
+    except Exception:
+        return 0.0
+    return float(sum(r["points"] for r in results))
