@@ -27,6 +27,7 @@ __all__ = [
     "critical_delay",
     "critical_delay_by_tracking",
     "real_root_merge",
+    "delayed_step_response",
     "open_loop",
     "delayed_open_loop_frd",
     "pade_delay",
@@ -429,6 +430,75 @@ def real_root_merge(a, K):
     eps = 1e-12 * a
     sigma = optimize.brentq(residual, -a / 2.0 + eps, -eps, xtol=1e-15)
     return float(delay(sigma)), float(sigma)
+
+
+def delayed_step_response(a, K, t0, t_end, dt=0.01, r=1.0):
+    """Integrate the delayed loop ``x'' + a x' = K e(t - t0)``, ``e = r - x``, after a step of ``r`` at ``t = 0``.
+
+    The arm starts at rest. Fourth-order Runge-Kutta with a fixed step; the delayed error between
+    stored samples comes from cubic Hermite interpolation of ``x`` and ``x'``, so the scheme keeps
+    fourth-order accuracy. The step is shortened so that a whole number of steps spans ``t0``;
+    the time grid ends at the first step at or after ``t_end``.
+
+    Parameters
+    ----------
+    a, K : float
+        As in :func:`delay_characteristic`.
+    t0 : float
+        Delay [s], ``>= 0``.
+    t_end : float
+        Duration [s].
+    dt : float, optional
+        Largest integration step [s].
+    r : float, optional
+        Height of the reference step [rad].
+
+    Returns
+    -------
+    t : ndarray
+        Times [s].
+    x : ndarray
+        Arm angle [rad].
+
+    Examples
+    --------
+    >>> t, x = delayed_step_response(2.0, 0.5, 1.0, 2.0)
+    >>> bool(np.all(x[t <= 1.0 + 1e-12] == 0.0) and x[-1] > 0.0)   # nothing moves before the delay has passed
+    True
+    """
+    a, K, t0 = _check_loop(a, K, t0)
+    if t0 > 0:
+        # A whole number of steps per delay puts the delayed reference jump on a step boundary.
+        dt = t0 / np.ceil(t0 / float(dt))
+    steps = int(np.ceil(float(t_end) / dt - 1e-9))
+    t = np.arange(steps + 1) * dt
+    x = np.zeros(steps + 1)
+    v = np.zeros(steps + 1)
+
+    def delayed_error(tq, left):
+        # The delayed reference jumps at tq = 0; a stage ending a step there takes the value before the jump.
+        if tq < -1e-9 * dt or (left and tq <= 1e-9 * dt):
+            return 0.0                      # the reference step has not happened yet, the arm is at rest
+        tq = max(tq, 0.0)
+        k = min(int(tq / dt), steps - 1)
+        h = tq / dt - k
+        h00, h10, h01, h11 = 2*h**3 - 3*h**2 + 1, h**3 - 2*h**2 + h, -2*h**3 + 3*h**2, h**3 - h**2
+        xq = h00 * x[k] + h10 * dt * v[k] + h01 * x[k + 1] + h11 * dt * v[k + 1]
+        return r - xq
+
+    def accel(tq, xq, vq, left=False):
+        e = (r - xq) if t0 == 0.0 else delayed_error(tq - t0, left)
+        return K * e - a * vq
+
+    for i in range(steps):
+        ti, xi, vi = t[i], x[i], v[i]
+        k1x, k1v = vi, accel(ti, xi, vi)
+        k2x, k2v = vi + 0.5 * dt * k1v, accel(ti + 0.5 * dt, xi + 0.5 * dt * k1x, vi + 0.5 * dt * k1v)
+        k3x, k3v = vi + 0.5 * dt * k2v, accel(ti + 0.5 * dt, xi + 0.5 * dt * k2x, vi + 0.5 * dt * k2v)
+        k4x, k4v = vi + dt * k3v, accel(ti + dt, xi + dt * k3x, vi + dt * k3v, left=True)
+        x[i + 1] = xi + dt / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x)
+        v[i + 1] = vi + dt / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v)
+    return t, x
 
 
 # ---------------------------------------------------------------------------------------------

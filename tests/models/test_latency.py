@@ -253,3 +253,37 @@ def test_sampled_delay_approaches_the_continuous_critical_delay():
         k_max = L.largest_stable_gain(a, T, d)
         t_cont, _ = L.critical_delay(a, k_max)   # the continuous delay that is marginal at this gain
         assert t_cont == pytest.approx(d * T + T / 2, rel=0.02)
+
+
+# --- time responses of the delayed loop ----------------------------------------------------------
+
+def test_delayed_step_response_matches_pade_models_as_their_order_grows():
+    t, x = L.delayed_step_response(2.0, 0.5, 1.0, 30.0, dt=0.01)
+    errors = [np.max(np.abs(x - ct.forced_response(L.pade_closed_loop(2.0, 0.5, 1.0, m), t,
+                                                   np.ones_like(t)).outputs)) for m in (2, 6, 10)]
+    assert errors[0] > errors[1] > errors[2] and errors[2] < 3e-4, errors
+    # without delay it is the ordinary closed loop K/(s^2 + a s + K)
+    t, x = L.delayed_step_response(2.0, 0.5, 0.0, 20.0, dt=0.01)
+    y = ct.forced_response(ct.feedback(L.open_loop(2.0, 0.5), 1), t, np.ones_like(t)).outputs
+    np.testing.assert_allclose(x, y, atol=1e-9)
+
+
+def test_delayed_step_response_converges_in_the_step_size():
+    _, x1 = L.delayed_step_response(2.0, 0.5, 1.3, 20.0, dt=0.02)
+    _, x2 = L.delayed_step_response(2.0, 0.5, 1.3, 20.0, dt=0.01)
+    assert np.max(np.abs(x1 - x2[::2])) < 1e-7   # fourth order: halving dt changes the result very little
+
+
+def test_growth_of_the_unstable_response_is_the_rightmost_root():
+    """Past the critical delay the oscillation grows like exp(Re(s1) t), with period 2 pi / Im(s1)."""
+    a, K, t0 = 2.0, 0.5, 10.0
+    s1 = L.delay_roots(a, K, t0, n=1)[0]
+    t, x = L.delayed_step_response(a, K, t0, 400.0, dt=0.05)
+    late = t > 150.0   # the other roots (Re <= -0.11) have died out by then
+    err = np.abs(x[late] - 1.0)
+    tt = t[late]
+    peaks = np.nonzero((err[1:-1] > err[:-2]) & (err[1:-1] >= err[2:]))[0] + 1
+    rate = np.polyfit(tt[peaks], np.log(err[peaks]), 1)[0]
+    assert rate == pytest.approx(s1.real, rel=0.02)
+    half_period = np.mean(np.diff(tt[peaks]))   # |x - 1| peaks twice per period
+    assert 2 * half_period == pytest.approx(2 * np.pi / abs(s1.imag), rel=0.02)
