@@ -1,0 +1,384 @@
+"""Roger-the-Crab: geometry, masses and motor limits; the pinhole eyes; triangulation; arm choice.
+
+Roger is a planar robot seen from above with a fixed round body at the origin, two
+pan-only eyes and two two-link arms. The body frame is the world frame: x ahead,
+y to Roger's left. The left eye and the left arm sit on the +y side. Numbers follow the
+original C simulator (see ``shared/reference/roger.md`` of the course sources).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .two_link_arm import TwoLinkArm, inverse_kinematics, forward_kinematics, wrap_angle
+
+__all__ = [
+    "ARM", "L_ARM1", "L_ARM2", "M_ARM1", "M_ARM2", "SHOULDER_Y", "R_TACTILE",
+    "M_EYE", "L_EYE", "I_EYE", "BASELINE", "EYE_LIMIT", "FOCAL_LENGTH", "NPIXELS",
+    "R_BASE", "R_BALL", "M_BALL", "WORLD", "DT",
+    "STALL_TORQUE", "NO_LOAD_SPEED", "DOF_NAMES", "HOME", "REACH_ELBOW",
+    "BACKGROUND", "BALL", "HAND",
+    "shoulder_position", "eye_position", "hand_positions", "motor_torque_limit", "motor_torque_limits",
+    "pinhole_interval", "eye_image", "ball_pixel_centre", "pixel_to_angle",
+    "image_angle_error", "triangulate", "choose_arm", "reach_angles",
+]
+
+# -- geometry and masses ---------------------------------------------------------------
+L_ARM1 = L_ARM2 = 0.5          #: link lengths, m
+M_ARM1 = M_ARM2 = 0.2          #: point masses at elbow and hand, kg
+SHOULDER_Y = 0.18              #: shoulders at (0, +-SHOULDER_Y), m
+R_TACTILE = 0.08               #: radius of the tactile hand, m
+M_EYE = 0.05                   #: eye mass, kg
+L_EYE = 0.04                   #: eye lever, m
+I_EYE = M_EYE * L_EYE**2       #: eye inertia about its pan axis, kg m^2
+BASELINE = 0.08                #: eyes at (0, +-BASELINE), half the distance between them, m
+EYE_LIMIT = math.pi / 2        #: eye pan limit, rad
+FOCAL_LENGTH = 64.0            #: pixels
+NPIXELS = 128                  #: pixels across the 1-D image
+R_BASE = 0.16                  #: body radius, m
+R_BALL = 0.20                  #: ball radius, m
+M_BALL = 0.5                   #: ball mass, kg
+WORLD = (-2.0, 2.0, -2.0, 2.0)  #: world x and y range, m
+DT = 0.001                     #: simulation step of the original simulator, s
+
+#: The arm as a two-link model (both arms are the same).
+ARM = TwoLinkArm(L_ARM1, L_ARM2, M_ARM1, M_ARM2)
+
+#: Degrees of freedom in the simulator's order.
+DOF_NAMES = ("left_eye", "right_eye", "left_shoulder", "left_elbow", "right_shoulder", "right_elbow")
+#: Home pose: arms straight out to the sides, eyes ahead.
+HOME = (0.0, 0.0, math.pi / 2, 0.0, -math.pi / 2, 0.0)
+#: Elbow solution used for reaching: both elbows bend away from the body.
+REACH_ELBOW = {"left": "up", "right": "down"}
+
+# -- motors: linear torque-speed line (stall torque N m, no-load speed rad/s) per DOF ----------
+STALL_TORQUE = (2.7, 2.7, 205.3, 120.7, 205.3, 120.7)
+NO_LOAD_SPEED = (122.2, 122.2, 30.1, 50.3, 30.1, 50.3)
+
+# -- image labels ---------------------------------------------------------------------
+BACKGROUND, BALL, HAND = 0, 1, 2
+
+
+def shoulder_position(arm):
+    """Return the shoulder of ``arm`` ("left" or "right") in the body frame, in m.
+
+    Examples
+    --------
+    >>> shoulder_position("left")
+    (0.0, 0.18)
+    """
+    return (0.0, _side(arm) * SHOULDER_Y)
+
+
+def eye_position(eye):
+    """Return the pan axis of ``eye`` ("left" or "right") in the body frame, in m.
+
+    Examples
+    --------
+    >>> eye_position("right")
+    (0.0, -0.08)
+    """
+    return (0.0, _side(eye) * BASELINE)
+
+
+def _side(name):
+    if name == "left":
+        return 1.0
+    if name == "right":
+        return -1.0
+    raise ValueError(f"expected 'left' or 'right', got {name!r}")
+
+
+def hand_positions(q):
+    """Return the two hand centres for Roger's joint vector ``q`` (``DOF_NAMES`` order).
+
+    Parameters
+    ----------
+    q : sequence of float, length 6
+        Joint angles in rad.
+
+    Returns
+    -------
+    tuple of tuple
+        ``((xl, yl), (xr, yr))`` in m.
+
+    Examples
+    --------
+    >>> [tuple(round(c, 6) for c in h) for h in hand_positions(HOME)]
+    [(0.0, 1.18), (0.0, -1.18)]
+    """
+    out = []
+    for arm, (i, j) in (("left", (2, 3)), ("right", (4, 5))):
+        sx, sy = shoulder_position(arm)
+        a1, a12 = q[i], q[i] + q[j]
+        out.append((sx + L_ARM1 * math.cos(a1) + L_ARM2 * math.cos(a12),
+                    sy + L_ARM1 * math.sin(a1) + L_ARM2 * math.sin(a12)))
+    return tuple(out)
+
+
+def motor_torque_limits(torques, speeds, stall_torque=STALL_TORQUE, no_load_speed=NO_LOAD_SPEED):
+    """Clip commanded torques to the motors' linear torque-speed lines.
+
+    Driving in the direction of motion, a motor delivers at most
+    ``stall_torque (1 - |omega| / no_load_speed)`` (nothing beyond the no-load speed);
+    braking against the motion it delivers up to its stall torque.
+
+    Parameters
+    ----------
+    torques : sequence of float
+        Commanded torques, N m.
+    speeds : sequence of float
+        Joint speeds, rad/s.
+    stall_torque, no_load_speed : sequence of float, optional
+        Each motor's line, N m and rad/s (Roger's six motors by default).
+
+    Returns
+    -------
+    list of float
+        The torques the motors produce, N m.
+
+    Examples
+    --------
+    >>> motor_torque_limits([0.1, -9.0], [0.0, 0.0])
+    [0.1, -2.7]
+    """
+    out = []
+    for tau, omega, stall, free in zip(torques, speeds, stall_torque, no_load_speed):
+        limit = stall
+        if tau * omega > 0.0:
+            limit = stall * (1.0 - abs(omega) / free)
+            if limit < 0.0:
+                limit = 0.0
+        out.append(tau if -limit <= tau <= limit else (limit if tau > 0.0 else -limit))
+    return out
+
+
+def motor_torque_limit(tau, omega, stall_torque, no_load_speed):
+    """Clip one commanded torque to a motor's torque-speed line (see :func:`motor_torque_limits`).
+
+    Parameters
+    ----------
+    tau : float
+        Commanded torque, N m.
+    omega : float
+        Joint speed, rad/s.
+    stall_torque, no_load_speed : float
+        The motor's line: N m and rad/s.
+
+    Returns
+    -------
+    float
+        The torque the motor produces, N m.
+
+    Examples
+    --------
+    >>> motor_torque_limit(500.0, 0.0, 205.3, 30.1)
+    205.3
+    >>> round(motor_torque_limit(500.0, 15.05, 205.3, 30.1), 3)
+    102.65
+    >>> motor_torque_limit(-500.0, 15.05, 205.3, 30.1)
+    -205.3
+    """
+    return motor_torque_limits((tau,), (omega,), (stall_torque,), (no_load_speed,))[0]
+
+
+def pinhole_interval(eye_xy, eye_theta, centre, radius):
+    """Return the image span ``(u_low, u_high)`` of a circle seen by a pinhole eye, or None.
+
+    The bearing of the circle relative to the optical axis is
+    ``phi = atan2(dy, dx) - eye_theta`` and its angular half-width is
+    ``alpha = asin(r / d)``; a ray at angle ``beta`` meets the image at
+    ``u = f (1 + tan(beta))`` (pixel coordinate, 0 at one edge, 128 at the other).
+
+    Parameters
+    ----------
+    eye_xy : tuple of float
+        Eye position, m.
+    eye_theta : float
+        Eye pan angle (direction of the optical axis in the world), rad.
+    centre : tuple of float
+        Circle centre, m.
+    radius : float
+        Circle radius, m.
+
+    Returns
+    -------
+    tuple of float or None
+        Pixel coordinates of the circle's two edges (clipped to the image), or None
+        when it is outside the field of view or behind the eye.
+
+    Examples
+    --------
+    >>> lo, hi = pinhole_interval((0.0, 0.0), 0.0, (1.0, 0.0), 0.2)
+    >>> round(lo, 3), round(hi, 3)
+    (50.936, 77.064)
+    """
+    dx, dy = centre[0] - eye_xy[0], centre[1] - eye_xy[1]
+    d = math.hypot(dx, dy)
+    if d <= radius:            # the eye is inside the circle: it fills the view
+        return (0.0, float(NPIXELS))
+    phi = wrap_angle(math.atan2(dy, dx) - eye_theta)
+    alpha = math.asin(radius / d)
+    lo, hi = phi - alpha, phi + alpha
+    half_fov = math.atan2(NPIXELS / 2, FOCAL_LENGTH)
+    if hi <= -half_fov or lo >= half_fov:
+        return None
+    lo, hi = max(lo, -half_fov), min(hi, half_fov)
+    return (FOCAL_LENGTH * (1.0 + math.tan(lo)), FOCAL_LENGTH * (1.0 + math.tan(hi)))
+
+
+def eye_image(eye_xy, eye_theta, circles):
+    """Render a 1-D eye image of labelled circles, nearer circles hiding farther ones.
+
+    Pixel ``i`` shows whatever its centre ray (``u = i + 0.5``) meets first.
+
+    Parameters
+    ----------
+    eye_xy : tuple of float
+        Eye position, m.
+    eye_theta : float
+        Eye pan angle, rad.
+    circles : sequence of (label, (x, y), radius)
+        Labelled circles (``BALL``, ``HAND``...).
+
+    Returns
+    -------
+    numpy.ndarray of int8, shape (128,)
+        The label seen by each pixel (``BACKGROUND`` = 0 where nothing is seen).
+
+    Examples
+    --------
+    >>> img = eye_image((0.0, 0.0), 0.0, [(BALL, (1.0, 0.0), 0.2)])
+    >>> int(img.sum()), int(np.flatnonzero(img)[0]), int(np.flatnonzero(img)[-1])
+    (26, 51, 76)
+    """
+    image = np.zeros(NPIXELS, dtype=np.int8)
+    ex, ey = eye_xy
+    order = sorted(circles, key=lambda c: -math.hypot(c[1][0] - ex, c[1][1] - ey))
+    for label, centre, radius in order:       # painter's order: far to near
+        span = pinhole_interval(eye_xy, eye_theta, centre, radius)
+        if span is None:
+            continue
+        first = max(0, math.ceil(span[0] - 0.5))
+        last = min(NPIXELS - 1, math.floor(span[1] - 0.5))
+        if last >= first:
+            image[first:last + 1] = label
+    return image
+
+
+def ball_pixel_centre(image, label=BALL):
+    """Return the mean pixel coordinate (pixel centres at ``i + 0.5``) of ``label``, or None.
+
+    Examples
+    --------
+    >>> img = np.zeros(128, dtype=np.int8); img[60:70] = BALL
+    >>> ball_pixel_centre(img)
+    65.0
+    """
+    idx = np.flatnonzero(np.asarray(image) == label)
+    if idx.size == 0:
+        return None
+    return float(idx.mean()) + 0.5
+
+
+def pixel_to_angle(u):
+    """Return the bearing (rad, from the optical axis) of image coordinate ``u``.
+
+    Examples
+    --------
+    >>> pixel_to_angle(64.0), round(pixel_to_angle(128.0), 6)
+    (0.0, 0.785398)
+    """
+    return math.atan2(u - NPIXELS / 2, FOCAL_LENGTH)
+
+
+def image_angle_error(image):
+    """Return the angle (rad) of the ball from the image centre, or None if no ball is seen.
+
+    Positive means the ball is counter-clockwise of the optical axis, so adding it to
+    the eye angle gives the eye setpoint that centres the ball. Off the axis the image
+    of a wide ball is stretched on its outer side, so the centre of its pixels lies a
+    little beyond its true bearing; the bias vanishes as the eye centres the ball.
+
+    Examples
+    --------
+    >>> img = eye_image((0.0, 0.0), 0.0, [(BALL, (1.0, 0.3), 0.2)])
+    >>> round(image_angle_error(img), 3), round(math.atan2(0.3, 1.0), 3)
+    (0.303, 0.291)
+    """
+    u = ball_pixel_centre(image)
+    return None if u is None else pixel_to_angle(u)
+
+
+def triangulate(gamma_left, gamma_right, baseline=BASELINE):
+    """Locate a point from its bearings seen from the two eyes.
+
+    Parameters
+    ----------
+    gamma_left, gamma_right : float
+        World bearings (rad) of the point from the left eye at ``(0, b)`` and the right
+        eye at ``(0, -b)``.
+    baseline : float, optional
+        Half the distance between the eyes, ``b``, in m.
+
+    Returns
+    -------
+    tuple of float
+        ``(x, y)`` in m.
+
+    Raises
+    ------
+    ValueError
+        If the two rays are parallel (no intersection).
+
+    Examples
+    --------
+    >>> x, y = triangulate(math.atan2(0.3 - 0.08, 1.0), math.atan2(0.3 + 0.08, 1.0))
+    >>> round(x, 9), round(y, 9)
+    (1.0, 0.3)
+    """
+    s = math.sin(gamma_right - gamma_left)
+    if abs(s) < 1e-12:
+        raise ValueError(f"the rays from the eyes are parallel (bearings {gamma_left} and {gamma_right} rad)")
+    dist_left = 2.0 * baseline * math.cos(gamma_right) / s
+    return (dist_left * math.cos(gamma_left), baseline + dist_left * math.sin(gamma_left))
+
+
+def choose_arm(x, y):
+    """Return the arm ("left" or "right") whose shoulder is nearer to the point ``(x, y)``.
+
+    Examples
+    --------
+    >>> choose_arm(0.6, 0.2), choose_arm(0.6, -0.05)
+    ('left', 'right')
+    """
+    return "left" if y >= 0.0 else "right"
+
+
+def reach_angles(x, y, arm, elbow=None):
+    """Return (shoulder, elbow) angles that put ``arm``'s hand at the world point ``(x, y)``.
+
+    Parameters
+    ----------
+    x, y : float
+        Target in the body frame, m.
+    arm : {"left", "right"}
+        Which arm.
+    elbow : {"down", "up"}, optional
+        Elbow solution; by default ``REACH_ELBOW[arm]`` (elbows bend away from the body).
+
+    Returns
+    -------
+    numpy.ndarray, shape (2,)
+        Joint angles in rad.
+
+    Examples
+    --------
+    >>> q = reach_angles(0.7, 0.4, "left")
+    >>> sx, sy = shoulder_position("left")
+    >>> (forward_kinematics(ARM, q) + (sx, sy)).round(6)
+    array([0.7, 0.4])
+    """
+    sx, sy = shoulder_position(arm)
+    return inverse_kinematics(ARM, x - sx, y - sy, elbow or REACH_ELBOW[arm])

@@ -1,0 +1,173 @@
+"""A recorder of every degree of freedom of a run (reference, actual, error, torque) and its plots."""
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+
+__all__ = ["Recorder"]
+
+
+class Recorder:
+    """The time history of a simulation run, one row per step.
+
+    Filled by :func:`sim.run`; read through the array attributes, which are built on
+    first use.
+
+    Attributes
+    ----------
+    dof_names, dof_units : tuple of str
+        Names and units of the degrees of freedom (columns).
+    time : numpy.ndarray, shape (n,)
+        Step times in s.
+    reference, actual, velocity, torque : numpy.ndarray, shape (n, n_dof)
+        The controller's reference (NaN where it gave none), the positions, the rates
+        and the torques applied (after the scene's motor limits).
+    error : numpy.ndarray, shape (n, n_dof)
+        ``reference - actual``.
+    probes : dict of str to numpy.ndarray
+        The scene's extra per-step quantities (``Scene.probe_names``).
+
+    Examples
+    --------
+    >>> rec = Recorder(("joint",), ("rad",))
+    >>> rec.append(0.0, [0.0], [0.0], [1.0], [2.0], ())
+    >>> rec.append(0.001, [0.1], [1.0], [1.0], [1.8], ())
+    >>> rec.error[:, 0].round(3)
+    array([1. , 0.9])
+    """
+
+    def __init__(self, dof_names, dof_units=None, probe_names=(), probe_units=(), title=""):
+        self.dof_names = tuple(dof_names)
+        self.dof_units = tuple(dof_units or ("rad",) * len(self.dof_names))
+        self.probe_names = tuple(probe_names)
+        self.probe_units = tuple(probe_units or ("",) * len(self.probe_names))
+        self.title = title
+        self.rows = []
+        self.events = []
+        self._arrays = None
+
+    def append(self, t, q, qd, reference, torque, probe):
+        """Add one step (normally called by the runner)."""
+        self.rows.append((t, q, qd, reference, torque, probe))
+        self._arrays = None
+
+    def mark(self, t, text):
+        """Note an event (a ball placed, a contact) at time ``t``."""
+        self.events.append((t, text))
+
+    def __len__(self):
+        return len(self.rows)
+
+    def _build(self):
+        if self._arrays is None:
+            n, m = len(self.rows), len(self.dof_names)
+            nan = [float("nan")] * m
+            cols = list(zip(*self.rows)) if self.rows else [()] * 6
+            self._arrays = {
+                "time": np.array(cols[0], dtype=float).reshape(n),
+                "actual": np.array(cols[1], dtype=float).reshape(n, m),
+                "velocity": np.array(cols[2], dtype=float).reshape(n, m),
+                "reference": np.array([nan if r is None else r for r in cols[3]],
+                                      dtype=float).reshape(n, m),
+                "torque": np.array(cols[4], dtype=float).reshape(n, m),
+                "probes": np.array(cols[5], dtype=float).reshape(n, len(self.probe_names)),
+            }
+        return self._arrays
+
+    time = property(lambda self: self._build()["time"])
+    actual = property(lambda self: self._build()["actual"])
+    velocity = property(lambda self: self._build()["velocity"])
+    reference = property(lambda self: self._build()["reference"])
+    torque = property(lambda self: self._build()["torque"])
+    error = property(lambda self: self.reference - self.actual)
+
+    @property
+    def probes(self):
+        p = self._build()["probes"]
+        return {name: p[:, i] for i, name in enumerate(self.probe_names)}
+
+    def column(self, dof):
+        """Return the column index of a DOF given by name or index."""
+        if isinstance(dof, str):
+            if dof not in self.dof_names:
+                raise KeyError(f"no DOF named {dof!r}; the DOFs are {self.dof_names}")
+            return self.dof_names.index(dof)
+        return int(dof)
+
+    def to_csv(self, path):
+        """Write the log as CSV: time, then reference/actual/error/torque of each DOF, then probes.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            File to write.
+        """
+        header = ["time_s"]
+        for name, unit in zip(self.dof_names, self.dof_units):
+            tu = "N m" if unit == "rad" else "N"
+            header += [f"{name}_reference_{unit}", f"{name}_actual_{unit}",
+                       f"{name}_error_{unit}", f"{name}_torque_{tu}"]
+        header += [f"{n}_{u}" if u else n for n, u in zip(self.probe_names, self.probe_units)]
+        ref, act, err, tau = self.reference, self.actual, self.error, self.torque
+        probes = self._build()["probes"]
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(header)
+            for k, t in enumerate(self.time):
+                row = [f"{t:.6f}"]
+                for j in range(len(self.dof_names)):
+                    row += [f"{ref[k, j]:.9g}", f"{act[k, j]:.9g}", f"{err[k, j]:.9g}", f"{tau[k, j]:.9g}"]
+                row += [f"{v:.9g}" for v in probes[k]]
+                w.writerow(row)
+
+    def plot(self, quantity="error", dofs=None, ax=None, title=None):
+        """Plot one quantity of the selected DOFs against time.
+
+        Parameters
+        ----------
+        quantity : {"error", "actual", "reference", "torque", "velocity"} or a probe name
+            What to draw; ``"actual"`` also draws the reference dashed.
+        dofs : list of str or int, optional
+            Which DOFs (all by default).
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in (a new figure otherwise).
+        title : str, optional
+            Figure title (a description of the run by default).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The axes drawn in.
+        """
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(7, 3.5))
+        t = self.time
+        if quantity in self.probe_names:
+            i = self.probe_names.index(quantity)
+            ax.plot(t, self.probes[quantity], label=quantity)
+            unit = self.probe_units[i]
+            ax.set_ylabel(f"{quantity.replace('_', ' ')} [{unit}]" if unit else quantity)
+        else:
+            cols = [self.column(d) for d in (dofs if dofs is not None else range(len(self.dof_names)))]
+            data = getattr(self, quantity)
+            for j in cols:
+                line, = ax.plot(t, data[:, j], label=self.dof_names[j])
+                if quantity == "actual":
+                    ax.plot(t, self.reference[:, j], "--", color=line.get_color(), lw=1)
+            units = {self.dof_units[j] for j in cols}
+            unit = units.pop() if len(units) == 1 else "mixed"
+            if quantity == "torque":
+                unit = "N m" if unit == "rad" else "N"
+            if quantity == "velocity":
+                unit = f"{unit}/s"
+            ax.set_ylabel(f"{quantity} [{unit}]")
+        for te, text in self.events:
+            ax.axvline(te, color="grey", lw=0.8, ls=":")
+        ax.set_xlabel("time [s]")
+        ax.set_title(title or f"{self.title}: {quantity} against time".strip(": "))
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize="small")
+        return ax

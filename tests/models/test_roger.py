@@ -1,0 +1,84 @@
+"""Roger's eyes, triangulation, arm choice and motor limits against geometry computed another way."""
+import math
+
+import numpy as np
+import pytest
+
+from course.models import roger as R
+from course.models.two_link_arm import forward_kinematics
+
+
+def test_constants_follow_the_original_simulator():
+    assert R.I_EYE == pytest.approx(R.M_EYE * R.L_EYE ** 2)
+    assert math.degrees(math.atan2(R.NPIXELS / 2, R.FOCAL_LENGTH)) == pytest.approx(45.0)
+    assert R.hand_positions(R.HOME)[0] == pytest.approx((0.0, R.SHOULDER_Y + R.L_ARM1 + R.L_ARM2))
+
+
+def test_pinhole_interval_edges_are_the_tangent_rays():
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        eye, theta = (0.0, 0.08), rng.uniform(-0.5, 0.5)
+        d, bearing = rng.uniform(0.5, 2.0), theta + rng.uniform(-0.4, 0.4)
+        centre = (eye[0] + d * math.cos(bearing), eye[1] + d * math.sin(bearing))
+        lo, hi = R.pinhole_interval(eye, theta, centre, R.R_BALL)
+        for u in (lo, hi):
+            if 0.0 < u < R.NPIXELS:
+                # the ray through image coordinate u touches the circle: distance from centre = radius
+                ang = theta + math.atan2(u - R.FOCAL_LENGTH, R.FOCAL_LENGTH)
+                ux, uy = math.cos(ang), math.sin(ang)
+                cx, cy = centre[0] - eye[0], centre[1] - eye[1]
+                assert abs(cx * uy - cy * ux) == pytest.approx(R.R_BALL, abs=1e-9)
+
+
+def test_eye_image_hides_far_circles_behind_near_ones():
+    far, near = (R.BALL, (1.0, 0.0), 0.2), (R.HAND, (0.6, 0.0), 0.08)
+    img = R.eye_image((0.0, 0.0), 0.0, [near, far])
+    assert img[63] == R.HAND and img[64] == R.HAND
+    assert (img == R.BALL).any() and (img == R.HAND).sum() > 0
+    assert R.eye_image((0.0, 0.0), 0.0, [(R.BALL, (-1.0, 0.0), 0.2)]).sum() == 0   # behind the eye
+
+
+@pytest.mark.parametrize("bearing", [-0.6, -0.2, 0.0, 0.1, 0.5])
+def test_angle_error_of_a_centred_pixel_block_is_its_bearing(bearing):
+    img = R.eye_image((0.0, 0.0), 0.0, [(R.BALL, (math.cos(bearing), math.sin(bearing)), 0.01)])
+    assert R.image_angle_error(img) == pytest.approx(bearing, abs=1.0 / R.FOCAL_LENGTH)
+    assert R.image_angle_error(np.zeros(R.NPIXELS)) is None
+
+
+def test_triangulation_inverts_the_bearings():
+    rng = np.random.default_rng(2)
+    for _ in range(100):
+        x, y = rng.uniform(0.3, 2.0), rng.uniform(-2.0, 2.0)
+        gl = math.atan2(y - R.BASELINE, x)
+        gr = math.atan2(y + R.BASELINE, x)
+        assert R.triangulate(gl, gr) == pytest.approx((x, y), abs=1e-9)
+    with pytest.raises(ValueError, match="parallel"):
+        R.triangulate(0.2, 0.2)
+
+
+def test_choose_arm_takes_the_nearer_shoulder():
+    rng = np.random.default_rng(4)
+    for _ in range(100):
+        x, y = rng.uniform(0.2, 1.5), rng.uniform(-1.5, 1.5)
+        dl = math.dist((x, y), R.shoulder_position("left"))
+        dr = math.dist((x, y), R.shoulder_position("right"))
+        assert R.choose_arm(x, y) == ("left" if dl <= dr else "right")
+
+
+@pytest.mark.parametrize("arm", ["left", "right"])
+def test_reach_angles_put_the_hand_on_the_target_with_the_elbow_outward(arm):
+    x, y = 0.7, 0.45 if arm == "left" else -0.45
+    q = R.reach_angles(x, y, arm)
+    sx, sy = R.shoulder_position(arm)
+    assert tuple(forward_kinematics(R.ARM, q) + (sx, sy)) == pytest.approx((x, y))
+    elbow_y = sy + R.L_ARM1 * math.sin(q[0])
+    assert abs(elbow_y) > abs(sy)        # the elbow lies outside the shoulder line, away from the body
+
+
+def test_motor_torque_speed_line():
+    stall, free = 205.3, 30.1
+    for w in np.linspace(-40, 40, 17):
+        got = R.motor_torque_limit(1e6, w, stall, free)
+        expected = stall if w <= 0 else max(0.0, stall - stall / free * w)
+        assert got == pytest.approx(expected)
+        assert R.motor_torque_limit(0.5, w, stall, free) == pytest.approx(min(0.5, expected))
