@@ -26,6 +26,7 @@ __all__ = [
     "rightmost_root_real_part",
     "critical_delay",
     "critical_delay_by_tracking",
+    "critical_gain",
     "real_root_merge",
     "delayed_step_response",
     "open_loop",
@@ -389,6 +390,41 @@ def critical_delay_by_tracking(a, K, t_max=None):
             return float(optimize.brentq(lambda x: rightmost_root_real_part(a, K, x), prev_t, t, xtol=1e-12))
         prev_t, prev_v = t, v
     raise RuntimeError(f"no crossing of the imaginary axis for delays up to {t_max} s")
+
+
+def critical_gain(a, t0):
+    """Return the largest loop gain ``K`` for which the loop with delay ``t0`` stays stable.
+
+    The inverse of :func:`critical_delay`: its delay falls monotonically as ``K`` grows, so the gain
+    with ``critical_delay(a, K) = t0`` is found with Brent's method on a bracket widened by factors of 10.
+
+    Parameters
+    ----------
+    a : float
+        ``B/J`` [1/s], positive.
+    t0 : float
+        Delay [s], positive.
+
+    Returns
+    -------
+    float
+        ``K`` [1/s^2].
+
+    Examples
+    --------
+    >>> K = critical_gain(2.0, 1.0)
+    >>> round(critical_delay(2.0, K)[0], 12)
+    1.0
+    """
+    a, t0 = float(a), float(t0)
+    if not (a > 0 and t0 > 0):
+        raise ValueError(f"expected a > 0 and t0 > 0; got a={a}, t0={t0}")
+    lo, hi = 1.0, 1.0
+    while critical_delay(a, lo)[0] < t0:
+        lo /= 10.0
+    while critical_delay(a, hi)[0] > t0:
+        hi *= 10.0
+    return float(optimize.brentq(lambda k: critical_delay(a, k)[0] - t0, lo, hi, xtol=1e-14, rtol=1e-13))
 
 
 def real_root_merge(a, K):

@@ -287,3 +287,11 @@ def test_growth_of_the_unstable_response_is_the_rightmost_root():
     assert rate == pytest.approx(s1.real, rel=0.02)
     half_period = np.mean(np.diff(tt[peaks]))   # |x - 1| peaks twice per period
     assert 2 * half_period == pytest.approx(2 * np.pi / abs(s1.imag), rel=0.02)
+
+
+@pytest.mark.parametrize("a,t0", [(2.0, 1.0), (0.5, 0.2), (5.0, 3.0)])
+def test_critical_gain_puts_the_rightmost_roots_on_the_imaginary_axis(a, t0):
+    K = L.critical_gain(a, t0)
+    r = L.delay_roots(a, K, t0, n=2)
+    np.testing.assert_allclose(r.real, 0.0, atol=1e-9)
+    assert L.rightmost_root_real_part(a, 0.95 * K, t0) < 0 < L.rightmost_root_real_part(a, 1.05 * K, t0)
