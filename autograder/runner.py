@@ -367,7 +367,7 @@ class NamespaceStudent:
 def course_root():
     """The course folder: ``$COURSE_ROOT`` or the repository holding this package."""
     env = os.environ.get("COURSE_ROOT")
-    return Path(env) if env else Path(__file__).resolve().parent.parent
+    return Path(env).resolve() if env else Path(__file__).resolve().parent.parent
 
 
 _MODULES = {}
@@ -393,7 +393,7 @@ def load_checks(lab, root=None):
     """
     if not re.fullmatch(r"[A-Za-z0-9_]+", lab or ""):
         raise LookupError(f"not a lab name: {lab!r}")
-    path = Path(root or course_root()) / "autograder" / "checks" / f"{lab}.py"
+    path = Path(root or course_root()).resolve() / "autograder" / "checks" / f"{lab}.py"
     if not path.is_file():
         raise LookupError(f"no checks for {lab} (looked for {path})")
     key = (str(path.resolve()), path.stat().st_mtime_ns)
