@@ -73,6 +73,19 @@ def _as_gain_row(K, n):
     return K
 
 
+def _propagate(A, x0, t):
+    """Exact solution of x' = A x at the times t (matrix exponential; one expm per distinct step)."""
+    t = np.asarray(t, dtype=float).reshape(-1)
+    out = np.empty((t.size, x0.size))
+    out[0] = scipy.linalg.expm(A * t[0]) @ x0
+    steps = np.diff(t)
+    uniform = steps.size and np.allclose(steps, steps[0], rtol=1e-9, atol=0.0)
+    phi = scipy.linalg.expm(A * steps[0]) if uniform else None
+    for i in range(1, t.size):
+        out[i] = phi @ out[i - 1] if uniform else scipy.linalg.expm(A * t[i]) @ x0
+    return out
+
+
 def sort_poles(poles):
     """Return poles sorted by real part, then imaginary part (a stable order for tables and tests).
 
@@ -502,9 +515,7 @@ class FlexibleJoint:
         t = np.asarray(t, dtype=float)
         x_des = np.array([q_des, 0.0, q_des, 0.0])
         e0 = -x_des  # error x - x_des starts at -x_des; the error obeys the closed-loop dynamics
-        Acl = plant.closed_loop_A(K)
-        # exact solution of the linear ODE at each time point (no step-size choice involved)
-        errors = np.array([scipy.linalg.expm(Acl * ti) @ e0 for ti in t])
+        errors = _propagate(plant.closed_loop_A(K), e0, t)
         x = errors + x_des
         u = -errors @ K
         return x, u
@@ -638,6 +649,5 @@ class MassSpringDamper:
         u : numpy.ndarray, shape (len(t),)
         """
         K = _as_gain_row(K, 2)
-        Acl = self.closed_loop_A(K)
-        x = np.array([scipy.linalg.expm(Acl * ti) @ np.asarray(x0, dtype=float) for ti in np.asarray(t, float)])
+        x = _propagate(self.closed_loop_A(K), np.asarray(x0, dtype=float), t)
         return x, -x @ K
