@@ -72,7 +72,7 @@ class TendonFingerScene(Scene):
         self.bodies = bodies
         self._angles, self._rates, self._set = body_accessors(bodies)
         self.command = [0.0, 0.0, 0.0]
-        self.force = list(self.finger.tendon_force(theta0, [q0]))
+        self.force = [float(v) for v in self.finger.tendon_force(theta0, [q0])]
 
     def read(self):
         return self._angles(), self._rates()
