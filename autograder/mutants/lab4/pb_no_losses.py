@@ -1,0 +1,10 @@
+"""Mutant: the I^2 R losses are forgotten, so all the electrical power is taken as mechanical."""
+MUTATES = "torque_constant_from_power_balance"
+
+import sympy
+
+
+def torque_constant_from_power_balance():
+    I, omega, R, K_t, K_b = sympy.symbols("I omega R K_t K_b", positive=True)
+    V = I * R + K_b * omega
+    return sympy.solve(sympy.Eq(K_t * I * omega, V * I), K_t)[0]
