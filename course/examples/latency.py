@@ -24,18 +24,24 @@ _FIGURES_PRINTED = tuple(f"6.{i}" for i in [*range(1, 6), *range(7, 15)])
 
 
 @functools.lru_cache(maxsize=1)
-def shift_theorem_check():
+def shift_theorem_check(include_printed=True):
     """Compare the delayed-signal transform as the notes derive it (eq. 6.20) with sympy's.
 
     For test signals ``f`` (a decaying exponential, a ramp, a sine), sympy transforms the delayed
     signal ``f(t - t0) u(t - t0)``; the result is compared with ``e^{-s t0} F(s)`` (the shifting
     theorem, no extra constant) and with the middle line of eq. 6.20, whose integral starts at ``t0``.
 
+    Parameters
+    ----------
+    include_printed : bool, optional
+        Also evaluate the printed middle line (slow: a few seconds of symbolic integration).
+
     Returns
     -------
     dict
         ``"exact_minus_shift"``: list of simplified differences ``L[f(t-t0)u(t-t0)] - e^{-s t0} F(s)``;
-        ``"printed_minus_shift"``: the same for the printed middle line (integral from ``t0``).
+        ``"printed_minus_shift"``: the same for the printed middle line (integral from ``t0``), or an
+        empty list without ``include_printed``.
 
     Examples
     --------
@@ -53,6 +59,8 @@ def shift_theorem_check():
         F = sympy.laplace_transform(f, t, s, noconds=True)
         delayed = sympy.laplace_transform(f.subs(t, t - t0) * sympy.Heaviside(t - t0), t, s, noconds=True)
         exact.append(sympy.simplify(delayed - sympy.exp(-s * t0) * F))
+        if not include_printed:
+            continue
         as_printed = sympy.exp(-s * t0) * sympy.integrate(f.subs(t, tp) * sympy.exp(-s * tp), (tp, t0, sympy.oo),
                                                           conds="none")
         printed.append(sympy.simplify(as_printed - sympy.exp(-s * t0) * F))

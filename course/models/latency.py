@@ -14,6 +14,8 @@ delay) is built with python-control; :func:`largest_stable_gain` bisects on its 
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import control as ct
 from scipy import optimize, special
@@ -717,6 +719,15 @@ def alias_frequency(f, fs):
     return np.abs(f - fs * np.round(f / fs))
 
 
+@functools.lru_cache(maxsize=256)
+def _zoh_unit_plant(a, T):
+    """Numerator and denominator of the ZOH-sampled ``1/(s(s+a))`` (the loop gain scales the numerator)."""
+    plant = ct.sample_system(open_loop(a, 1.0), T, method="zoh")
+    num = np.atleast_1d(np.squeeze(plant.num[0][0])).astype(float)
+    den = np.atleast_1d(np.squeeze(plant.den[0][0])).astype(float)
+    return num, den
+
+
 def _check_discrete(T, d):
     T = float(T)
     if not T > 0:
@@ -791,10 +802,8 @@ def discrete_poles(a, K, T, d=0):
     True
     """
     T, d = _check_discrete(T, d)
-    plant = ct.sample_system(open_loop(a, K), T, method="zoh")
-    num = np.atleast_1d(np.squeeze(plant.num[0][0]))
-    den = np.atleast_1d(np.squeeze(plant.den[0][0]))
-    char = np.polyadd(np.concatenate([den, np.zeros(d)]), num)
+    num, den = _zoh_unit_plant(float(a), T)
+    char = np.polyadd(np.concatenate([den, np.zeros(d)]), float(K) * num)
     poles = np.roots(char).astype(complex)
     return poles[np.argsort(-np.abs(poles), kind="stable")]
 
@@ -887,9 +896,7 @@ def unit_circle_crossing_gains(a, T, d=0, samples=20001):
     True
     """
     T, d = _check_discrete(T, d)
-    plant = ct.sample_system(open_loop(a, 1.0), T, method="zoh")
-    num = np.atleast_1d(np.squeeze(plant.num[0][0]))
-    den = np.atleast_1d(np.squeeze(plant.den[0][0]))
+    num, den = _zoh_unit_plant(float(a), T)
 
     def gain(theta):
         z = np.exp(1j * np.asarray(theta))
