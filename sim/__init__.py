@@ -8,7 +8,7 @@ Build a scene, pick a controller, run it::
     rec.plot("actual")
 """
 from .recorder import Recorder
-from .runner import run
+from .runner import Simulation, run
 from .scene import Scene, Sensors
 
-__all__ = ["Recorder", "run", "Scene", "Sensors"]
+__all__ = ["Recorder", "Simulation", "run", "Scene", "Sensors"]

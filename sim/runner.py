@@ -5,7 +5,76 @@ from collections import deque
 
 from .recorder import Recorder
 
-__all__ = ["run"]
+__all__ = ["run", "Simulation"]
+
+
+class Simulation:
+    """A scene, a controller and the runner's state, advanced a number of steps at a time.
+
+    Viewers use it to step a scene frame by frame without resetting the delay line or
+    the control-period phase; :func:`run` is the one-shot form.
+
+    Parameters
+    ----------
+    scene, controller, dt, control_period, latency, recorder
+        As for :func:`run`.
+
+    Examples
+    --------
+    >>> from sim.direct_drive import DirectDriveScene
+    >>> simulation = Simulation(DirectDriveScene(), lambda t, s: [0.1], control_period=2)
+    >>> _ = simulation.advance(5); _ = simulation.advance(5); len(simulation.recorder)
+    10
+    """
+
+    def __init__(self, scene, controller, dt=1e-3, control_period=1, latency=0, recorder=None):
+        if control_period < 1 or int(control_period) != control_period:
+            raise ValueError(f"control_period must be a positive whole number of steps, got {control_period!r}")
+        if latency < 0 or int(latency) != latency:
+            raise ValueError(f"latency must be a whole number of control periods >= 0, got {latency!r}")
+        self.scene, self.controller, self.dt = scene, controller, dt
+        self.control_period, self.latency = int(control_period), int(latency)
+        self.recorder = recorder if recorder is not None else Recorder(
+            scene.dof_names, scene.dof_units, scene.probe_names, scene.probe_units, title=scene.name)
+        self.delay = deque(maxlen=self.latency + 1)
+        self.torques = [0.0] * len(scene.dof_names)
+        self.reference = None
+        self.steps = 0
+
+    def advance(self, n_steps, events=None):
+        """Advance ``n_steps`` steps; ``events`` maps a step number (counted from now) to ``f(scene)``."""
+        scene, controller, dt, delay = self.scene, self.controller, self.dt, self.delay
+        events = events or {}
+        rec = self.recorder
+        # local names: this loop is the simulator's hot path
+        read, actuate, sense, probe, step = scene.read, scene.actuate, scene.sense, scene.probe, scene.step
+        append = rec.rows.append
+        rec._arrays = None
+        has_probe = bool(scene.probe_names)
+        period, k0 = self.control_period, self.steps
+        torques, reference = self.torques, self.reference
+        t0 = scene.time
+        for k in range(n_steps):
+            t = t0 + k * dt
+            if k in events:
+                events[k](scene)
+                rec.mark(t, getattr(events[k], "__name__", "event"))
+            if (k0 + k) % period == 0:
+                reading = sense(t)
+                delay.append(reading)
+                torques = controller(t, delay[0])
+                reference = getattr(controller, "reference", None)
+                if reference is not None:
+                    reference = list(reference)
+                q, qd = reading.q, reading.qd
+            else:
+                q, qd = read()
+            applied = actuate(torques, qd)
+            append((t, q, qd, reference, applied, probe() if has_probe else ()))
+            step(dt)
+        self.steps += n_steps
+        self.torques, self.reference = torques, reference
+        return rec
 
 
 def run(scene, controller, seconds, dt=1e-3, control_period=1, latency=0, recorder=None, events=None):
@@ -49,40 +118,5 @@ def run(scene, controller, seconds, dt=1e-3, control_period=1, latency=0, record
     >>> len(rec)
     10
     """
-    if control_period < 1 or int(control_period) != control_period:
-        raise ValueError(f"control_period must be a positive whole number of steps, got {control_period!r}")
-    if latency < 0 or int(latency) != latency:
-        raise ValueError(f"latency must be a whole number of control periods >= 0, got {latency!r}")
-    n_steps = int(round(seconds / dt))
-    rec = recorder if recorder is not None else Recorder(
-        scene.dof_names, scene.dof_units, scene.probe_names, scene.probe_units, title=scene.name)
-    events = events or {}
-    delay = deque(maxlen=latency + 1)
-    torques = [0.0] * len(scene.dof_names)
-    reference = None
-    t0 = scene.time
-    # local names: this loop is the simulator's hot path
-    read, actuate, sense, probe, step = scene.read, scene.actuate, scene.sense, scene.probe, scene.step
-    append = rec.rows.append
-    rec._arrays = None
-    has_probe = bool(scene.probe_names)
-    period = int(control_period)
-    for k in range(n_steps):
-        t = t0 + k * dt
-        if k in events:
-            events[k](scene)
-            rec.mark(t, getattr(events[k], "__name__", "event"))
-        if k % period == 0:
-            reading = sense(t)
-            delay.append(reading)
-            torques = controller(t, delay[0])
-            reference = getattr(controller, "reference", None)
-            if reference is not None:
-                reference = list(reference)
-            q, qd = reading.q, reading.qd
-        else:
-            q, qd = read()
-        applied = actuate(torques, qd)
-        append((t, q, qd, reference, applied, probe() if has_probe else ()))
-        step(dt)
-    return rec
+    simulation = Simulation(scene, controller, dt, control_period, latency, recorder)
+    return simulation.advance(int(round(seconds / dt)), events)

@@ -1,0 +1,145 @@
+"""Drawing a scene without a window: matplotlib artists, frames for an inline animation, PNG snapshots."""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+from matplotlib.animation import FuncAnimation
+from matplotlib.patches import Circle
+
+from .runner import Simulation
+
+__all__ = ["draw_scene", "capture", "animate", "animation_html", "snapshot"]
+
+
+def draw_scene(ax, items, bounds, title=None):
+    """Draw a scene's ``draw_items()`` in ``ax`` (metres on both axes).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes to draw in (cleared first).
+    items : list of tuple
+        As returned by ``Scene.draw_items()``.
+    bounds : tuple of float
+        ``(xmin, xmax, ymin, ymax)`` in m.
+    title : str, optional
+        Axes title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    ax.clear()
+    for item in items:
+        if item[0] == "circle":
+            _, centre, radius, colour = item
+            ax.add_patch(Circle(centre, radius, color=colour, alpha=0.8))
+        else:
+            _, a, b, width, colour = item
+            ax.plot([a[0], b[0]], [a[1], b[1]], color=colour, lw=max(1.0, 120 * width), solid_capstyle="round")
+    ax.set_xlim(bounds[0], bounds[1])
+    ax.set_ylim(bounds[2], bounds[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def capture(scene, controller, seconds, every=40, **run_options):
+    """Run ``scene`` and keep a drawing of it every ``every`` steps.
+
+    Parameters
+    ----------
+    scene, controller, seconds
+        As for :func:`sim.run`.
+    every : int, optional
+        Steps between frames (40 steps of 1 ms make 25 frames per second).
+    **run_options
+        ``dt``, ``control_period``, ``latency`` for :func:`sim.run`.
+
+    Returns
+    -------
+    recorder : sim.Recorder
+        The run's history.
+    frames : list of (float, list)
+        ``(time, draw_items)`` pairs.
+
+    Examples
+    --------
+    >>> from sim.direct_drive import DirectDriveScene
+    >>> rec, frames = capture(DirectDriveScene(), lambda t, s: [0.01], 0.2, every=50)
+    >>> len(frames), len(rec)
+    (4, 200)
+    """
+    frames = []
+    simulation = Simulation(scene, controller, **run_options)
+    n = int(round(seconds / simulation.dt))
+    done = 0
+    while done < n:
+        chunk = min(every, n - done)
+        frames.append((scene.time, scene.draw_items()))
+        simulation.advance(chunk)
+        done += chunk
+    return simulation.recorder, frames
+
+
+def animate(frames, bounds, title="", interval=40):
+    """Build a matplotlib animation of captured frames.
+
+    Parameters
+    ----------
+    frames : list of (float, list)
+        From :func:`capture`.
+    bounds : tuple of float
+        Drawing limits, m.
+    title : str, optional
+        Shown with the time of each frame.
+    interval : int, optional
+        Milliseconds between frames.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+    """
+    fig, ax = plt.subplots(figsize=(5, 5))
+
+    def show(k):
+        t, items = frames[k]
+        draw_scene(ax, items, bounds, title=f"{title}  t = {t:.2f} s".strip())
+        return []
+
+    anim = FuncAnimation(fig, show, frames=len(frames), interval=interval, blit=False)
+    plt.close(fig)
+    return anim
+
+
+def animation_html(frames, bounds, title="", interval=40):
+    """Return an inline HTML/JavaScript player of the frames (no ffmpeg needed).
+
+    In a notebook: ``IPython.display.HTML(animation_html(frames, scene.bounds))``.
+
+    Returns
+    -------
+    str
+        HTML made by ``FuncAnimation.to_jshtml``.
+    """
+    return animate(frames, bounds, title, interval).to_jshtml(default_mode="once")
+
+
+def snapshot(scene, path, title=None):
+    """Save a PNG drawing of the scene as it is now.
+
+    Parameters
+    ----------
+    scene : sim.scene.Scene
+        The scene.
+    path : str or pathlib.Path
+        PNG file to write.
+    title : str, optional
+        Figure title (the scene's name and time by default).
+    """
+    fig, ax = plt.subplots(figsize=(5, 5))
+    draw_scene(ax, scene.draw_items(), scene.bounds, title or f"{scene.name} at t = {scene.time:.2f} s")
+    fig.savefig(path, dpi=100, bbox_inches="tight")
+    plt.close(fig)

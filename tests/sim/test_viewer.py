@@ -1,0 +1,61 @@
+"""The pygame viewer without a screen, the headless command line, inline animation and the ball placer."""
+import os
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+
+import csv
+
+import pytest
+
+from course.cli import main
+from sim.draw import animation_html, capture
+from sim.notebook import BallPlacer
+from sim.scenes import SCENES, build, default_controller
+from sim.viewer import WorldView, run_window
+
+
+def test_window_runs_headless_and_a_click_places_the_ball():
+    import pygame
+    pygame.init()
+    view = WorldView(build("roger").bounds, 400)
+    clicks = [pygame.event.Event(pygame.MOUSEBUTTONDOWN, button=1, pos=view.to_pixels((0.9, 0.4))),
+              pygame.event.Event(pygame.KEYDOWN, key=pygame.K_SPACE)]
+    scenes = []
+
+    def make():
+        scenes.append(build("roger"))
+        return scenes[-1]
+
+    pygame.display.set_mode((400, 400))
+    for e in clicks:
+        pygame.event.post(e)
+    rec = run_window(make, default_controller, size=400, max_frames=10)
+    assert scenes[-1].ball == pytest.approx((0.9, 0.4), abs=0.01)
+    assert [text for _, text in rec.events] == ["ball placed"]
+    assert len(rec) == 0                 # paused from the first frame on
+    rec = run_window(make, default_controller, size=400, max_frames=10)
+    assert len(rec) == 10 * 20           # 20 steps of 1 ms per frame at 50 frames per second
+
+
+@pytest.mark.parametrize("name", sorted(SCENES))
+def test_headless_command_writes_csv_and_plots(name, tmp_path):
+    assert main(["sim", name, "--headless", "--seconds", "0.2", "--out", str(tmp_path)]) == 0
+    rows = list(csv.reader(open(tmp_path / f"{name}.csv")))
+    assert len(rows) == 201 and rows[0][0] == "time_s"
+    assert (tmp_path / f"{name}.png").stat().st_size > 1000
+    assert (tmp_path / f"{name}-final.png").stat().st_size > 1000
+
+
+def test_inline_animation_is_self_contained_html():
+    scene = build("two_link_arm")
+    rec, frames = capture(scene, default_controller(scene), 0.2, every=50)
+    html = animation_html(frames, scene.bounds, "two-link arm")
+    assert len(frames) == 4 and "<script" in html and "ffmpeg" not in html.lower()
+
+
+def test_ball_placer_without_a_front_end():
+    placer = BallPlacer(lambda: build("roger"), default_controller, seconds=0.1)
+    assert placer.place(2.5, 0.0, show=False) is None       # outside the world: refused
+    rec = placer.place(0.9, 0.4, show=False)
+    assert len(rec) == 100 and placer.recorder is rec
