@@ -1,0 +1,12 @@
+"""Mutant: mu is the target coefficients themselves; the open-loop part c(0) is not subtracted."""
+MUTATES = "placement_gains"
+
+import numpy as np
+
+
+def placement_gains(params, omega1, omega2, xi1, xi2):
+    m, b, k, d_q, d_theta = (params[key] for key in ("m", "b", "k", "d_q", "d_theta"))
+    target = np.polymul([1.0, 2 * xi1 * omega1, omega1**2], [1.0, 2 * xi2 * omega2, omega2**2])
+    mb = m * b
+    J = np.array([[k, 0.0, k, 0.0], [0.0, k, d_q, k], [0.0, 0.0, m, d_q], [0.0, 0.0, 0.0, m]]) / mb
+    return np.linalg.solve(J, target[:0:-1])
