@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import sympy
 from sympy.physics import units
 
@@ -93,6 +94,28 @@ def _lorentz_current():
     )
 
 
+def _induced_current_direction():
+    # A conductor of the armature lies along the shaft (z). Turning with the rotor it moves
+    # tangentially (y) through the magnets' radial field (x).
+    axis = np.array([0.0, 0.0, 1.0])
+    velocity = np.array([0.0, 1.0, 0.0])
+    field = np.array([1.0, 0.0, 0.0])
+    push = np.cross(velocity, field)                 # direction of q v x B on a positive charge
+    along = abs(float(push @ axis)) / float(np.linalg.norm(push))
+    perpendicular = math.isclose(along, 0.0, abs_tol=1e-12)
+    return WorkedExample(
+        key="actuators.induced_current_direction",
+        title="Direction of the current the back-emf drives in an armature conductor",
+        source=f"{_NOTES}, 6.6.1 (text with Figure 6.11)",
+        printed="current perpendicular to the axis of the conductor",
+        computed=f"q v x B is along the conductor: |cos| of its angle with the conductor axis = {along:.3g}",
+        agrees=perpendicular,
+        note=("For a conductor parallel to the shaft, moving with the rotor through the magnets' field, the force "
+              "q v x B on its charges points along the conductor, so the induced emf and current run along its "
+              "axis (opposing the supply current), not across it; a current in a wire cannot flow across the wire."),
+    )
+
+
 def _kt_equals_kb():
     kt = power_balance()["Kt"]
     kb = sympy.Symbol("K_b", positive=True)
@@ -163,6 +186,7 @@ def worked_examples():
     Examples
     --------
     >>> [ex.key for ex in worked_examples() if not ex.agrees]
-    ['actuators.eq_6_25_sign', 'actuators.lorentz_qv']
+    ['actuators.eq_6_25_sign', 'actuators.lorentz_qv', 'actuators.induced_current_direction']
     """
-    return [_kt_equals_kb(), _eq_6_25(), _lorentz_current(), _hundred_to_one(), _reflected_load()]
+    return [_kt_equals_kb(), _eq_6_25(), _lorentz_current(), _induced_current_direction(), _hundred_to_one(),
+            _reflected_load()]
