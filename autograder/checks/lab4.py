@@ -303,7 +303,8 @@ def _check_best_ratio(student, rng):
     if got > 1.0 and math.isclose(1.0 / got, expected, rel_tol=1e-3):
         fail("the value looks like the reduction n = 1/eta; return eta, with theta_L = eta theta_M (< 1 for a "
              "reduction)", what="gear ratio maximising load acceleration", inputs=inputs)
-    expect_close(got, expected, rtol=1e-6, what="gear ratio eta* maximising load acceleration", inputs=inputs,
+    # 1e-4: a closed form passes easily, and so does a careful numerical maximisation
+    expect_close(got, expected, rtol=1e-4, atol=0, what="gear ratio eta* maximising load acceleration", inputs=inputs,
                  hint="Differentiate the load acceleration with respect to eta and set it to zero.")
 
 
