@@ -13,7 +13,8 @@ def _modules():
     names = []
     for pkg in (course, sim):
         for info in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + "."):
-            if ".commands." in info.name or info.name.endswith("__main__"):
+            # nbgrader_config is a configuration script for nbgrader (it calls get_config()), not a module.
+            if ".commands." in info.name or info.name.endswith(("__main__", "nbgrader_config")):
                 continue
             names.append(info.name)
     return sorted(names)
