@@ -175,3 +175,45 @@ def test_mass_spring_damper_placement_and_lqr():
     resp = ct.initial_response(ct.ss(msd.closed_loop_A(K), msd.B, np.eye(2), 0),
                                timepts=np.linspace(0, 2, 50), initial_state=[1.0, 0.0])
     np.testing.assert_allclose(x, resp.states.T, atol=1e-6)
+
+
+# --- the thesis's printed values: the source prints X; we check whether our value agrees ----------------------
+
+def test_worked_example_verdicts_follow_independent_computations():
+    from course.examples.flexible_joint import (
+        PRINTED_GAINS_12_18, PRINTED_LQR_13_11, PRINTED_POLES_12_17, worked_examples,
+    )
+    verdict = {ex.key.split(".", 1)[1]: ex.agrees for ex in worked_examples()}
+    # eq. 12.17: roots of the two target oscillators, found by numpy from the expanded quartic
+    t = TABLE_12_1_TARGET
+    roots = np.roots(np.polymul([1, 2 * t["xi1"] * t["omega1"], t["omega1"] ** 2],
+                                [1, 2 * t["xi2"] * t["omega2"], t["omega2"] ** 2]))
+    printed_matches = np.allclose(sort_poles(roots), sort_poles(PRINTED_POLES_12_17), rtol=0.02)
+    assert verdict["nominal_poles_12_17"] == printed_matches
+    # eq. 12.18: gains from control.place (a different algorithm than the identification)
+    K_place = np.ravel(ct.place(NOMINAL.A, NOMINAL.B, roots))
+    assert verdict["gains_12_18"] == bool(np.allclose(-K_place, PRINTED_GAINS_12_18, rtol=0.01))
+    # eq. 13.11: gains from scipy's Riccati solver with Table 12.1 damping
+    S = scipy.linalg.solve_continuous_are(NOMINAL.A, NOMINAL.B, TABLE_13_1_Q, np.array([[TABLE_13_1_R]]))
+    K_scipy = (NOMINAL.B.T @ S).ravel() / TABLE_13_1_R
+    assert verdict["lqr_gains_13_11"] == bool(np.allclose(K_scipy, PRINTED_LQR_13_11, rtol=0.02))
+
+
+@pytest.mark.parametrize("d", [0.0, 3e-4, 1.2e-3, 5e-3])
+@pytest.mark.parametrize("R", TABLE_13_1_INPUT_COSTS)
+def test_lqr_rigid_mode_gain_does_not_depend_on_damping(d, R):
+    # return-difference argument: (K v)^2 = v^T Q v / R for the null vector v of A
+    plant = NOMINAL.with_parameters(d_q=d, d_theta=d)
+    K = plant.lqr_gains(TABLE_13_1_Q, R)
+    v = np.array([1.0, 0.0, 1.0, 0.0])
+    np.testing.assert_allclose(np.linalg.norm(plant.A @ v), 0.0, atol=1e-9)
+    np.testing.assert_allclose(K @ v, np.sqrt(v @ TABLE_13_1_Q @ v / R), rtol=1e-6)
+
+
+def test_placement_design_is_stable_only_near_the_nominal_stiffness():
+    K = NOMINAL.pole_placement_gains(**TABLE_12_1_TARGET)
+    ks = np.array([0.59, 0.600, 0.605, 0.61, 0.7])
+    worst = NOMINAL.root_locus(K, "k", ks).real.max(axis=1)
+    assert list(worst < 0) == [False, False, True, False, False]
+    K_lqr = NOMINAL.lqr_gains(TABLE_13_1_Q, TABLE_13_1_R)
+    assert np.all(NOMINAL.root_locus(K_lqr, "k", np.linspace(*STIFFNESS_RANGE, 25)).real < 0)
