@@ -216,8 +216,7 @@ def worked_examples():
         agrees=bool(alpha[1] > 0)))
 
     # -- eq. 12.19: perturbed stiffness ----------------------------------------------------
-    real = joint.with_parameters(k=0.600)
-    perturbed = real.closed_loop_poles(K)
+    perturbed = joint.real_plant_poles(K, k=0.600)
     out.append(WorkedExample(
         key="flexible_joint.perturbed_poles_12_19",
         title="Closed-loop poles when the real stiffness is 0.600 Nm/rad instead of 0.605",

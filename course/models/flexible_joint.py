@@ -372,6 +372,32 @@ class FlexibleJoint:
         """Poles of this plant under ``u = -K x`` (sorted with :func:`sort_poles`)."""
         return sort_poles(np.linalg.eigvals(self.closed_loop_A(K)))
 
+    def real_plant_poles(self, K, **real_parameters):
+        """Poles when the gains ``K`` designed on this model drive a plant with other parameters.
+
+        Parameters
+        ----------
+        K : array_like, 4 gains
+            Designed on this model (``u = -K x``).
+        **real_parameters
+            The parameters in which the real plant differs (``m, b, k, d_q, d_theta``).
+
+        Returns
+        -------
+        numpy.ndarray of complex, shape (4,)
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint.table_12_1()
+        >>> K = joint.pole_placement_gains(100, 30, 0.7, 0.7)
+        >>> bool(joint.real_plant_poles(K, k=0.600).real.max() > 0)   # 0.8 % softer spring: unstable
+        True
+        """
+        unknown = set(real_parameters) - set(TABLE_12_1)
+        if unknown:
+            raise ValueError(f"real-plant parameters must be among {sorted(TABLE_12_1)}, got {sorted(unknown)}")
+        return self.with_parameters(**real_parameters).closed_loop_poles(K)
+
     def characteristic_coefficients(self, K):
         """Numeric ``[c0, c1, c2, c3]`` of ``det(sI - A + B K)`` (closed form of the sympy result)."""
         K1, K2, K3, K4 = _as_gain_row(K, 4)

@@ -123,7 +123,10 @@ def test_perturbed_plant_poles_against_roots_of_sympy_polynomial():
     coeffs = [float(c) for c in characteristic_polynomial_coefficients(K, real.parameters)]
     ref = sort_poles(np.roots([1.0] + coeffs[::-1]))
     np.testing.assert_allclose(real.closed_loop_poles(K), ref, rtol=1e-6)
-    # the design is fragile: half a percent less stiffness destabilises it
+    np.testing.assert_allclose(NOMINAL.real_plant_poles(K, k=0.600), ref, rtol=1e-6)
+    with pytest.raises(ValueError, match="real-plant parameters"):
+        NOMINAL.real_plant_poles(K, stiffness=0.6)
+    # the design is fragile: 0.8 % less stiffness destabilises it
     assert real.closed_loop_poles(K).real.max() > 0
     assert NOMINAL.closed_loop_poles(K).real.max() < 0
 
