@@ -1,0 +1,10 @@
+"""Mutant: off by one in the delay, z^-(d+1) instead of z^-d."""
+MUTATES = "discrete_loop"
+
+import control
+
+
+def discrete_loop(a, K, T, d):
+    plant = control.sample_system(control.tf([K], [1.0, a, 0.0]), T, method="zoh")
+    delay = control.tf([1.0], [1.0] + [0.0] * (d + 1), T)
+    return control.feedback(plant * delay, 1)
