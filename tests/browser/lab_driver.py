@@ -416,11 +416,28 @@ class NotebookPage:
             ".find(w => w.context && w.context.path === arguments[0]); return p ? p.id : null;", self.path)
 
     # -- open, run, close ----------------------------------------------------------------------
+    def _lab_loaded(self):
+        with suppress(Exception):
+            return bool(self._js("return !!(window.jupyterapp && window.jupyterapp.shell"
+                                 " && document.querySelector('#jp-menu-panel'));"))
+        return False
+
     def open(self, timeout=90):
-        """Load JupyterLab at this notebook (fresh workspace) and wait until its kernel is idle."""
-        self.driver.get(self.server.url(f"lab/tree/{urllib.parse.quote(self.path)}", reset=""))
-        wait_for(lambda: self._js("return !!(window.jupyterapp && window.jupyterapp.shell);"), timeout,
-                 f"JupyterLab to start in the browser for {self.path}")
+        """Open this notebook and wait until its kernel is idle.
+
+        When JupyterLab is already loaded and clean, File > Open from Path... (as a student would, and without
+        reloading the app); otherwise load JupyterLab at the notebook's URL with a fresh workspace.
+        """
+        if self._lab_loaded() and not self._find(".jp-Dialog"):
+            from selenium.webdriver.common.keys import Keys
+
+            self.menu("File", "Open from Path")
+            field = wait_for(lambda: [i for i in self._find(".jp-Dialog input") if i.is_displayed()], 10,
+                             "the Open from Path dialog")[0]
+            field.send_keys(self.path, Keys.ENTER)
+        else:
+            self.driver.get(self.server.url(f"lab/tree/{urllib.parse.quote(self.path)}", reset=""))
+            wait_for(self._lab_loaded, timeout, f"JupyterLab to start in the browser for {self.path}")
         wait_for(lambda: self._js(
             "const p = Array.from(window.jupyterapp.shell.widgets('main'))"
             ".find(w => w.context && w.context.path === arguments[0]);"
@@ -514,6 +531,18 @@ class NotebookPage:
             return wait_for(settled, timeout, f"the outputs of {self.path} to render", interval=0.5)
         except BrowserTestError:
             return NotebookRun(self.path, self.snapshot()["cells"])
+
+    def scroll_to_first_output(self):
+        """Bring the first figure (else the first widget) into view, for a screenshot that shows something."""
+        self._js("""
+            const p = Array.from(window.jupyterapp.shell.widgets('main'))
+              .find(w => w.context && w.context.path === arguments[0]);
+            if (!p) { return; }
+            const el = p.node.querySelector('.jp-OutputArea img, .jp-OutputArea canvas')
+              || p.node.querySelector('.jp-OutputArea .jupyter-widgets');
+            if (el) { el.scrollIntoView({block: 'center'}); }
+        """, self.path)
+        time.sleep(0.2)
 
     def focus_notebook(self):
         """Click the notebook's tab so menu commands act on it."""

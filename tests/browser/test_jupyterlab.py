@@ -9,7 +9,7 @@ One JupyterLab server (from this environment, on a loopback port, in a temporary
 * each chapter renders at least one figure; notebooks that use ipywidgets show their sliders;
 * each released lab renders at least the figures and widgets the same notebook produces when executed
   headless (nbclient), cell by cell;
-* in lab 1, the reference solution of one graded function is pasted into its cell through the editor, run,
+* in lab 1 (until it lands: the first released lab), the reference solution of one graded function is pasted into its cell through the editor, run,
   and the printed ``check()`` table shows that function's checks passed and every other one not yet done;
 * in lab 7 (Roger), the viewer cell draws (a canvas or image with varied pixels); a screenshot is kept at
   ``build/artifacts/roger_viewer.png``.
@@ -25,6 +25,7 @@ import os
 import re
 import shutil
 import sys
+import time
 import warnings
 from pathlib import Path
 
@@ -50,7 +51,17 @@ def _notebooks(pattern):
 CHAPTERS = _notebooks("chapters/*.ipynb")
 LABS = _notebooks("labs/lab*/*.ipynb")
 ROGER_LAB = "labs/lab7/lab7.ipynb"
-FILL_IN_LAB = "lab1"
+
+
+def _fill_in_lab():
+    """lab1 when it is released; until then the first released lab that has its solution notebook."""
+    released = [Path(p).parent.name for p in LABS if Path(p).stem == Path(p).parent.name]
+    ready = [lab for lab in released if (REPO / "solutions" / lab / f"{lab}.ipynb").exists()]
+    ready.sort(key=lambda lab: int(re.sub(r"\D", "", lab) or 0))
+    return "lab1" if "lab1" in ready else (ready[0] if ready else "lab1")
+
+
+FILL_IN_LAB = _fill_in_lab()
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -109,6 +120,7 @@ def lab_root(tmp_path_factory):
 @pytest.fixture(scope="module")
 def lab_server(lab_root):
     _require_browser()
+    (SHOTS / "summary.txt").unlink(missing_ok=True)
     server = LabServer(lab_root, ARTIFACTS / "browser" / "jupyter-server.log", env={"COURSE_FAST": "1"}).start()
     yield server
     leftovers = server.stop()
@@ -177,11 +189,26 @@ def assert_widgets_rendered(rel, run):
         assert n >= 1, f"{rel} builds sliders (interact/…Slider) but the page shows no slider element"
 
 
+def record(rel, run, seconds):
+    """One line per notebook in build/artifacts/browser/summary.txt (what the page showed, how long it took)."""
+    cells = run.code_cells()
+    line = (f"{rel}: {len(cells)} code cells, {run.dom_images()} images, "
+            f"{sum(c['dom_widgets'] for c in cells)} widgets, {sum(c['dom_sliders'] for c in cells)} sliders, "
+            f"{len(run.errors())} errors, {seconds:.1f} s open+run+close")
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    with open(SHOTS / "summary.txt", "a") as fh:
+        fh.write(line + "\n")
+    print(line)
+
+
 def run_notebook(driver, server, rel, timeout=300):
+    start = time.monotonic()
     with opened(driver, server, rel) as page:
         run = page.wait_rendered(page.run_all_from_menu(timeout=timeout))
+        page.scroll_to_first_output()
         page.screenshot(rel.replace("/", "__").removesuffix(".ipynb") + ".png")
-        return run
+    record(rel, run, time.monotonic() - start)
+    return run
 
 
 # --------------------------------------------------------------------------------------------------------
