@@ -91,7 +91,8 @@ def execute_notebook(path, timeout=300):
 
     path = Path(path)
     nb = nbformat.read(path, as_version=4)
-    os.environ.setdefault("MPLBACKEND", "Agg")
+    # The kernel inherits this; the inline backend turns figures into the image outputs the page shows.
+    os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
     NotebookClient(nb, timeout=timeout, kernel_name="python3",
                    resources={"metadata": {"path": str(path.parent)}}).execute()
     return nb

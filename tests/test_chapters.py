@@ -10,7 +10,8 @@ CHAPTERS = sorted((Path(__file__).resolve().parents[1] / "chapters").glob("*.ipy
 
 @pytest.mark.parametrize("path", CHAPTERS, ids=[p.stem for p in CHAPTERS])
 def test_chapter_executes(path, tmp_path, monkeypatch):
-    monkeypatch.setenv("MPLBACKEND", "Agg")
+    # The inline backend turns figures into image outputs, which the test looks for.
+    monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
     monkeypatch.setenv("COURSE_FAST", "1")  # chapters may shorten long sweeps under test
     nb = nbformat.read(path, as_version=4)
     NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}).execute()
