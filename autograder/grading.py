@@ -1,0 +1,263 @@
+"""The grading unit: one submission -> sandboxed execution -> checks in the grader -> result.
+
+:class:`Grader` owns a :class:`~autograder.sandbox.Sandbox` (one zygote) and a lab's check
+module; :meth:`Grader.grade` is thread-safe (one thread per worker slot). The student's
+functions are called through :class:`RemoteStudent`, which restarts a fresh child when a call
+or a cell kills the process (skipping a cell that hung or crashed), so one bad function or
+cell costs only the checks it affects.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import queue
+import threading
+import time
+from pathlib import Path
+
+from autograder import framework, plain, runner
+from autograder.sandbox import ChildDied, Limits, Sandbox
+
+__all__ = ["Grader", "RemoteStudent", "grade_unit"]
+
+
+class RemoteStudent:
+    """A :class:`~autograder.framework.Student` whose functions run in a sandboxed child."""
+
+    def __init__(self, sandbox, slot, limits, notebook_bytes, student_id, deadline):
+        self.sandbox, self.slot, self.limits = sandbox, slot, limits
+        self.notebook_bytes, self.student_id, self.deadline = notebook_bytes, student_id, deadline
+        self.session = None
+        self.skip = set()
+        self.restarts = 0
+        self.cell_errors = []
+        self.notebook_error = None
+        self.fatal = None          # why the notebook could not be run at all
+        self.notes = []            # crashes and restarts, for the result message
+        self.features = {}
+        self.timeout = limits.call_timeout
+
+    # --- lifecycle
+    def start(self):
+        """Execute the notebook (restarting around cells that hang or crash). Returns self."""
+        while True:
+            if time.monotonic() > self.deadline:
+                self.fatal = {"status": "timeout", "message": "the submission ran out of its time limit"}
+                return self
+            session = self.sandbox.spawn(self.slot, self.limits)
+            try:
+                ready = session.start(self.notebook_bytes, self.student_id, self.skip)
+            except ChildDied as exc:
+                cell = session.current_cell
+                if cell is not None and self.restarts < self.limits.restarts:
+                    self.skip.add(cell)
+                    self.restarts += 1
+                    self.notes.append(f"cell {cell} was skipped: {exc.reason}")
+                    continue
+                status = "timeout" if exc.timed_out else "crashed"
+                self.fatal = {"status": status, "message": exc.reason}
+                return self
+            self.session = session
+            self.features = session.features
+            self.notebook_error = ready["notebook_error"]
+            skipped = [{"cell": c, "error": n} for c, n in zip(sorted(self.skip), self.notes)]
+            self.cell_errors = sorted(ready["cell_errors"] + skipped, key=lambda e: (e["cell"] is None, e["cell"] or 0))
+            return self
+
+    def close(self):
+        if self.session is not None:
+            self.session.close()
+            self.session = None
+
+    # --- the Student protocol
+    def set_call_timeout(self, seconds):
+        self.timeout = min(float(seconds), self.limits.call_timeout)
+
+    def call(self, name, *args, **kwargs):
+        framework.note_call(name)
+        if self.fatal:
+            raise framework.StudentException(name, f"the notebook could not be run: {self.fatal['message']}")
+        if self.session is None or self.session.dead:
+            if self.restarts >= self.limits.restarts or time.monotonic() > self.deadline:
+                raise framework.StudentException(name, "not run: the notebook's process had crashed earlier "
+                                                       "and the restart budget is used up")
+            self.restarts += 1
+            self.start()
+            if self.fatal or self.session is None:
+                raise framework.StudentException(name, "the notebook's process could not be restarted")
+        try:
+            args_tree = plain.to_plain(list(args))
+            kwargs_tree = plain.to_plain(dict(kwargs))
+        except plain.PlainError as exc:  # a check passed something odd: the check's bug, not the student's
+            raise RuntimeError(f"check inputs are not plain data: {exc}") from None
+        timeout = max(0.05, min(self.timeout, self.deadline - time.monotonic()))
+        try:
+            status, value = self.session.call(name, args_tree, kwargs_tree, timeout)
+        except ChildDied as exc:
+            self.notes.append(exc.reason)
+            if exc.timed_out:
+                raise framework.CallTimeout(name, f"no result after {timeout:g} s") from None
+            raise framework.StudentException(name, exc.reason) from None
+        if status != "ok":
+            runner.raise_for(name, status, value)
+        try:
+            return plain.from_plain(value)
+        except plain.PlainError as exc:
+            raise framework.WrongType(name, str(exc)) from None
+
+
+class Grader:
+    """Grades submissions of one lab in sandboxed children of one zygote.
+
+    Parameters
+    ----------
+    lab : str
+    root : Path, optional
+        Course folder (checks, solutions, labs); default :func:`autograder.runner.course_root`.
+    jobs : int, optional
+        Worker slots (concurrent children).
+    limits : Limits, optional
+    use_bwrap : bool or None, optional
+        ``None`` uses bubblewrap when installed.
+    hide : list of Path, optional
+        Extra folders that must not be visible inside the sandbox (submissions, output).
+    """
+
+    def __init__(self, lab, root=None, *, jobs=None, limits=None, use_bwrap=None, hide=()):
+        self.lab = lab
+        self.root = Path(root or runner.course_root()).resolve()
+        self.module = runner.load_checks(lab, self.root)
+        self.max_score = runner.max_score(self.module)
+        self.limits = limits or Limits()
+        self.jobs = max(1, int(jobs or os.cpu_count() or 1))
+        hide = [self.root / "solutions", self.root / "autograder" / "checks", self.root / "autograder" / "mutants",
+                self.root / ".git", self.root / "gradebook.db"] + [Path(h) for h in hide]
+        self.sandbox = Sandbox(labs_dir=self.root / "labs" / lab, hide=hide, use_bwrap=use_bwrap)
+        self._slots = queue.Queue()
+        for i in range(self.jobs):
+            self._slots.put(i)
+        self._restart_lock = threading.Lock()
+
+    def close(self):
+        self.sandbox.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def _ensure_sandbox(self):
+        with self._restart_lock:
+            if not self.sandbox.alive():
+                old = self.sandbox
+                self.sandbox = Sandbox(labs_dir=old.labs_dir, use_bwrap=old.use_bwrap)
+
+    def grade(self, student_id, notebook_bytes, notebook_name=None):
+        """Grade one submission; never raises. Returns the result record (see docs/architecture.md)."""
+        slot = self._slots.get()
+        try:
+            self._ensure_sandbox()
+            return self._grade(slot, str(student_id), notebook_bytes, notebook_name)
+        except Exception as exc:  # the grader's own failure: say so, never lose the batch
+            return self._record(student_id, notebook_name, [], [], time.perf_counter(), {},
+                                fatal={"status": "error", "message": f"internal grader error: {type(exc).__name__}: {exc}"})
+        finally:
+            self._slots.put(slot)
+
+    def _not_run(self, reason):
+        out = []
+        for fn in framework.checks_of(self.module):
+            spec = fn.__check__
+            out.append({"name": spec.name, "functions": list(spec.functions), "hidden": spec.hidden, "points": 0.0,
+                        "max_points": spec.points, "passed": False, "status": "not run", "message": reason,
+                        "seconds": 0.0})
+        return out
+
+    def _grade(self, slot, student_id, notebook_bytes, notebook_name):
+        t0 = time.perf_counter()
+        lim = self.limits
+        if notebook_bytes is None:
+            return self._record(student_id, notebook_name, self._not_run("no notebook was submitted"), [], t0, {},
+                                notebook_error="no notebook was submitted")
+        if len(notebook_bytes) > lim.max_notebook_mb * (1 << 20):
+            why = f"the notebook is larger than {lim.max_notebook_mb:g} MB"
+            return self._record(student_id, notebook_name, self._not_run(why), [], t0, {}, notebook_error=why)
+        student = RemoteStudent(self.sandbox, slot, lim, notebook_bytes, student_id,
+                                time.monotonic() + lim.submission_timeout)
+        try:
+            student.start()
+            if student.notebook_error:
+                checks = self._not_run(f"not graded: {student.notebook_error}")
+                return self._record(student_id, notebook_name, checks, [], t0, student.features,
+                                    notebook_error=student.notebook_error)
+            if student.fatal:
+                checks = self._not_run(f"not run: {student.fatal['message']}")
+            else:
+                checks = framework.run_checks(self.module, student, lab=self.lab, student_id=student_id)
+            return self._record(student_id, notebook_name, checks, student.cell_errors, t0, student.features,
+                                fatal=student.fatal, notes=student.notes)
+        finally:
+            student.close()
+
+    def _record(self, student_id, notebook_name, checks, cell_errors, t0, features, *, notebook_error=None,
+                fatal=None, notes=()):
+        score, total, status, message = runner.summarise(checks, cell_errors, notebook_error=notebook_error,
+                                                         fatal=fatal)
+        if not checks:
+            total = self.max_score
+        extra = [n for n in notes if not any(n == e.get("error") for e in cell_errors)]
+        if extra and status == "graded":
+            message += "; " + "; ".join(extra[:3])
+        return {
+            "student_id": student_id, "lab": self.lab, "notebook": notebook_name, "score": score, "max_score": total,
+            "status": status, "message": message, "checks": checks, "cell_errors": cell_errors,
+            "sandbox": self.sandbox.kind, "sandbox_detail": features,
+            "seconds": round(time.perf_counter() - t0, 3),
+            "graded_at": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        }
+
+
+# --------------------------------------------------------------------------------------------
+# dask scale-out: each worker process keeps one Grader per (lab, root, options)
+# --------------------------------------------------------------------------------------------
+
+_GRADERS = {}
+_GRADERS_LOCK = threading.Lock()
+
+
+def grade_unit(lab, root, student_id, notebook_bytes, notebook_name=None, limits=None, use_bwrap=None, jobs=2):
+    """Grade one submission with this process's cached :class:`Grader` (used by dask workers).
+
+    Parameters
+    ----------
+    lab, root : str
+    student_id : str
+    notebook_bytes : bytes or None
+    notebook_name : str, optional
+    limits : dict, optional
+        :class:`~autograder.sandbox.Limits` fields.
+    use_bwrap : bool or None, optional
+    jobs : int, optional
+        Slots of the worker's grader.
+
+    Returns
+    -------
+    dict
+        The result record.
+    """
+    key = (lab, str(root), repr(sorted((limits or {}).items())), use_bwrap)
+    with _GRADERS_LOCK:
+        grader = _GRADERS.get(key)
+        if grader is None:
+            grader = Grader(lab, root, jobs=jobs, limits=Limits(**(limits or {})), use_bwrap=use_bwrap)
+            _GRADERS[key] = grader
+    return grader.grade(student_id, notebook_bytes, notebook_name)
+
+
+def close_cached_graders():
+    """Stop the zygotes of :func:`grade_unit` (called at worker shutdown and by tests)."""
+    with _GRADERS_LOCK:
+        for g in _GRADERS.values():
+            g.close()
+        _GRADERS.clear()
