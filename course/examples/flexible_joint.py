@@ -228,6 +228,33 @@ def worked_examples():
               "stays near -0.05 -- but the printed numbers differ, as they come from the printed gains, which "
               "themselves do not follow from Table 12.1.")))
 
+    # -- eqs. 12.17 and 12.19 against each other: invariants of A - B K under a change of k --------
+    # trace(A - B K) = -(d_q/m + d_theta/b + K4/b) does not contain k; det(A - B K) = c0 = k (K1 + K3)/(m b)
+    # scales with k. Both hold for any gains, so two printed pole sets for one design must obey them.
+    trace_nominal = float(np.trace(joint.closed_loop_A(K)))
+    trace_real = float(np.trace(joint.with_parameters(k=0.600).closed_loop_A(K)))
+    sum_1217, sum_1219 = float(PRINTED_POLES_12_17.sum().real), float(PRINTED_POLES_12_19.sum().real)
+    prod_ratio = float((np.prod(PRINTED_POLES_12_19) / np.prod(PRINTED_POLES_12_17)).real)
+    k_ratio = 0.600 / TABLE_12_1["k"]
+    # the -0.058 of eq. 12.19 has two digits: half a unit of its last digit is this relative uncertainty
+    rounding = 0.0005 / 0.058
+    within = "within" if abs(prod_ratio / k_ratio - 1.0) < rounding else "outside"
+    out.append(WorkedExample(
+        key="flexible_joint.pole_invariants_12_17_12_19",
+        title="Sum and product of the printed poles before and after the stiffness change",
+        source=f"{SOURCE}, eqs. 12.17 and 12.19",
+        printed=f"sum of poles {sum_1217:.2f} (12.17) and {sum_1219:.2f} (12.19); "
+                f"product ratio {prod_ratio:.4f}",
+        computed=(f"trace(A - B K) = {trace_nominal:.2f} at k = 0.605 and {trace_real:.2f} at k = 0.600 (the sum of "
+                  f"the poles cannot change); the product must scale by k'/k = {k_ratio:.4f}"),
+        agrees=bool(abs(sum_1217 - sum_1219) < 0.01 * abs(sum_1217)),
+        note=(f"The sum of the poles is the trace of A - B K, which does not depend on k, yet the printed sets sum to "
+              f"{sum_1217:.2f} and {sum_1219:.2f}, so they cannot come from one set of gains. Their products, in "
+              f"contrast, scale by {prod_ratio:.4f}, {within} the rounding of the printed -0.058 (about "
+              f"{100 * rounding:.1f} %) of k'/k = {k_ratio:.4f}; and the printed product "
+              f"{float(np.prod(PRINTED_POLES_12_17).real):.4g} is close to omega1^2 omega2^2 for omega2 = 10 rad/s "
+              f"({(100.0 * 10.0) ** 2:.4g}), not for Table 12.1's 30 rad/s ({(100.0 * 30.0) ** 2:.4g}).")))
+
     # -- Fig. 12.3: the damping range ------------------------------------------------------
     lo, hi = PRINTED_DQ_RANGE_FIG_12_3
     nominal_inside = lo <= TABLE_12_1["d_q"] <= hi
