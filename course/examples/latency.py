@@ -29,7 +29,8 @@ def shift_theorem_check(include_printed=True):
 
     For test signals ``f`` (a decaying exponential, a ramp, a sine), sympy transforms the delayed
     signal ``f(t - t0) u(t - t0)``; the result is compared with ``e^{-s t0} F(s)`` (the shifting
-    theorem, no extra constant) and with the middle line of eq. 6.20, whose integral starts at ``t0``.
+    theorem, no extra constant) and, for the exponential and the ramp, with the middle line of
+    eq. 6.20, whose integral starts at ``t0``.
 
     Parameters
     ----------
@@ -59,8 +60,8 @@ def shift_theorem_check(include_printed=True):
         F = sympy.laplace_transform(f, t, s, noconds=True)
         delayed = sympy.laplace_transform(f.subs(t, t - t0) * sympy.Heaviside(t - t0), t, s, noconds=True)
         exact.append(sympy.simplify(delayed - sympy.exp(-s * t0) * F))
-        if not include_printed:
-            continue
+        if not include_printed or f.has(sympy.sin):
+            continue                  # the printed line is tested on exp(-t) and t (sin t takes seconds)
         as_printed = sympy.exp(-s * t0) * sympy.integrate(f.subs(t, tp) * sympy.exp(-s * tp), (tp, t0, sympy.oo),
                                                           conds="none")
         printed.append(sympy.simplify(as_printed - sympy.exp(-s * t0) * F))

@@ -546,6 +546,18 @@ def delayed_step_response(a, K, t0, t_end, dt=0.01, r=1.0):
 def open_loop(a, K):
     """Return the undelayed open loop ``K / (s (s + a))`` as a ``control.TransferFunction``.
 
+    Parameters
+    ----------
+    a : float
+        ``B/J`` [1/s].
+    K : float
+        ``A/J`` [1/s^2].
+
+    Returns
+    -------
+    control.TransferFunction
+        Continuous time.
+
     Examples
     --------
     >>> open_loop(2.0, 0.5).poles().real.tolist()
@@ -586,6 +598,17 @@ def delayed_open_loop_frd(a, K, t0, omega):
 def pade_delay(t0, order):
     """Return the Padé approximation of ``exp(-s t0)`` of the given order as a ``control.TransferFunction``.
 
+    Parameters
+    ----------
+    t0 : float
+        Delay [s].
+    order : int
+        Degree of numerator and denominator (``control.pade``).
+
+    Returns
+    -------
+    control.TransferFunction
+
     Examples
     --------
     >>> P = pade_delay(1.0, 2)
@@ -598,6 +621,18 @@ def pade_delay(t0, order):
 
 def pade_closed_loop(a, K, t0, order):
     """Return the closed loop ``G P / (1 + G P)`` with ``G = K/(s(s+a))`` and ``P`` the Padé delay.
+
+    Parameters
+    ----------
+    a, K, t0 : float
+        As in :func:`delay_characteristic`.
+    order : int
+        Padé order.
+
+    Returns
+    -------
+    control.TransferFunction
+        ``order + 2`` poles.
 
     Examples
     --------
@@ -771,6 +806,19 @@ def discrete_open_loop(a, K, T, d=0):
 def discrete_closed_loop(a, K, T, d=0):
     """Return the sampled closed loop ``L / (1 + L)`` with ``L`` from :func:`discrete_open_loop`.
 
+    Parameters
+    ----------
+    a, K : float
+    T : float
+        Sampling period [s].
+    d : int, optional
+        Delay in samples.
+
+    Returns
+    -------
+    control.TransferFunction
+        With ``dt = T`` and ``d + 2`` poles.
+
     Examples
     --------
     >>> discrete_closed_loop(2.0, 0.5, 0.1, d=2).poles().size
@@ -810,6 +858,15 @@ def discrete_poles(a, K, T, d=0):
 
 def spectral_radius(a, K, T, d=0):
     """Return the largest pole magnitude of the sampled closed loop (below 1 means stable).
+
+    Parameters
+    ----------
+    a, K, T : float
+    d : int, optional
+
+    Returns
+    -------
+    float
 
     Examples
     --------
