@@ -345,7 +345,7 @@ def worked_examples():
         key="tendon.sp_validity_vs_pretension",
         title="Singular-perturbation validity as the pretension rises",
         source=f"{SOURCE}, introduction and sec. 11.7",
-        printed="increasing the internal pretension reduces the validity of the singular perturbation approach",
+        printed="(claim, paraphrased) more pretension makes the singular-perturbation assumption less valid",
         computed=(f"relative slow-pole error of the reduced model: {e_low:.3f} at {low:.1f} N (k = 0.43 Nm/rad), "
                   f"{e_high:.3f} at {high:.1f} N (k = 1.15 Nm/rad)"),
         agrees=bool(e_high > e_low),
@@ -360,7 +360,7 @@ def worked_examples():
         key="tendon.resonance_shift",
         title="Link resonance of the frequency sweep moves with the mechanical stiffness",
         source=f"{SOURCE}, Fig. 11.4",
-        printed="the resonance frequency is shifted when the mechanical stiffness is modified",
+        printed="(claim, paraphrased) the link resonance moves when the mechanical stiffness changes",
         computed=f"gain peak of q/q_des at {peaks[0]:.1f} rad/s (k = 0.43 Nm/rad) and {peaks[1]:.1f} rad/s (k = 1.15 Nm/rad)",
         agrees=bool(abs(peaks[0] - peaks[1]) > 0.02 * peaks[0]),
     ))
@@ -374,7 +374,7 @@ def worked_examples():
         key="tendon.oscillation_vs_stiffness",
         title="Link oscillation for two mechanical stiffnesses (Fig. 11.3)",
         source=f"{SOURCE}, sec. 11.6",
-        printed="the oscillations are expected to be reduced when the mechanical stiffness is increased",
+        printed="(claim, paraphrased) a stiffer mechanism should oscillate less",
         computed=(f"damping ratio of the slow link poles: {z_low:.3f} at k = 0.43 Nm/rad, {z_high:.3f} at "
                   f"k = 1.15 Nm/rad"),
         agrees=bool(z_high > z_low),

@@ -88,6 +88,8 @@ __all__ = [
     "cascade_lyapunov",
     "simulate",
     "frequency_response",
+    "sampled_spectral_radius",
+    "fastest_stable_force_loop",
 ]
 
 #: Control delay of the thesis's finger (sec. 11.2), seconds.
@@ -1092,7 +1094,7 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
         ts = np.arange(steps + 1) * sample_time
         xs = np.empty((steps + 1, x.size))
         taus = np.zeros((steps + 1, m))
-        pending = [np.zeros(m) if x0 is not None else law(x, reference(0.0))] * delay_samples
+        pending = [law(x, reference(0.0))] * delay_samples  # as if the controller had run before t = 0
         xs[0] = x
         for k in range(steps):
             pending.append(law(x, reference(ts[k])))
@@ -1149,3 +1151,91 @@ def frequency_response(ctrl, omega, delay=0.0):
         x = np.linalg.solve(1j * w * np.eye(N) - Aw, lag * b_ref)
         out.append(x[m])
     return np.array(out)
+
+
+def _plant_and_feedback(ctrl):
+    """Split the linearised loop into plant ``(A_p, B_u)`` and state feedback ``u = K x`` on the motor torques."""
+    fg = ctrl.finger
+    m, n = fg.m, fg.n
+    zero = dataclasses.replace(ctrl, Kp=0 * np.asarray(ctrl.Kp, float), Kd=0 * np.asarray(ctrl.Kd, float),
+                               Kp_imp=0 * np.asarray(ctrl.Kp_imp, float), Kd_imp=0 * np.asarray(ctrl.Kd_imp, float),
+                               feedforward=False, friction_compensation=False)
+    A_p = closed_loop_matrix(zero)
+    B_u = np.zeros((2 * (m + n), m))
+    B_u[m + n:2 * m + n] = np.linalg.inv(fg.B)
+    # the controller only adds motor accelerations B^-1 u, so K is read off those rows
+    K = fg.B @ (closed_loop_matrix(ctrl) - A_p)[m + n:2 * m + n]
+    return A_p, B_u, K
+
+
+def sampled_spectral_radius(ctrl, sample_time=CONTROL_DELAY, delay_samples=1):
+    """Spectral radius of the linearised loop under sample-and-hold control with a delay of whole samples.
+
+    The plant is discretised exactly with a zero-order hold; the torque computed from sample ``k``
+    is applied during sample ``k + delay_samples``. The loop is stable when the radius is below 1.
+
+    Parameters
+    ----------
+    ctrl : FingerController
+    sample_time : float
+        s.
+    delay_samples : int
+        >= 0.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> fg = default_finger()
+    >>> Kp, Kd = force_gains_for_bandwidth(fg, 1000.0)
+    >>> bool(sampled_spectral_radius(FingerController(fg, Kp, Kd, 4e-3, 2.4e-5)) < 1)
+    True
+    """
+    A_p, B_u, K = _plant_and_feedback(ctrl)
+    N, m = B_u.shape
+    big = scipy.linalg.expm(np.block([[A_p, B_u], [np.zeros((m, N + m))]]) * sample_time)
+    Phi, Gam = big[:N, :N], big[:N, N:]
+    d = int(delay_samples)
+    if d == 0:
+        return float(np.abs(np.linalg.eigvals(Phi + Gam @ K)).max())
+    # state [x_k, u_{k-d}, ..., u_{k-1}]
+    size = N + d * m
+    F = np.zeros((size, size))
+    F[:N, :N] = Phi
+    F[:N, N:N + m] = Gam
+    for i in range(d - 1):
+        F[N + i * m:N + (i + 1) * m, N + (i + 1) * m:N + (i + 2) * m] = np.eye(m)
+    F[N + (d - 1) * m:, :N] = K
+    return float(np.abs(np.linalg.eigvals(F)).max())
+
+
+def fastest_stable_force_loop(finger, k_imp=4e-3, pretension=_NOMINAL_PRETENSION, zeta=0.7,
+                              sample_time=CONTROL_DELAY, delay_samples=1, bounds=(100.0, 1e4)):
+    """Largest force-loop bandwidth (rad/s) of :func:`force_gains_for_bandwidth` the sampled, delayed loop tolerates.
+
+    Bisection on :func:`sampled_spectral_radius` = 1 (impedance from :func:`impedance_gains`).
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> w = fastest_stable_force_loop(default_finger())
+    >>> bool(1000.0 < w < 2000.0)
+    True
+    """
+    Kpi, Kdi = impedance_gains(finger, k_imp)
+
+    def radius(w):
+        Kp, Kd = force_gains_for_bandwidth(finger, w, zeta, pretension)
+        return sampled_spectral_radius(FingerController(finger, Kp, Kd, Kpi, Kdi, pretension=pretension),
+                                       sample_time, delay_samples) - 1.0
+    lo, hi = bounds
+    if radius(lo) >= 0:
+        raise ValueError(f"the loop is unstable already at {lo} rad/s")
+    if radius(hi) < 0:
+        return float(hi)
+    return float(scipy.optimize.brentq(radius, lo, hi, xtol=1e-3))

@@ -344,3 +344,25 @@ def test_frequency_response_is_one_at_dc_and_matches_a_simulated_sine(finger):
     coef = np.linalg.lstsq(basis, out.q[keep, 0], rcond=None)[0]
     gain_sim = np.hypot(*coef) / amp
     assert gain_sim == pytest.approx(abs(tf.frequency_response(ctrl, [w])[0]), rel=2e-2)
+
+
+# --- sampled loop with delay ---------------------------------------------------------------------
+
+def test_sampled_radius_without_delay_tends_to_continuous_poles(finger):
+    ctrl = _ctrl(finger, omega=300.0)
+    Ts = 1e-6
+    rate = np.linalg.eigvals(tf.closed_loop_matrix(ctrl)).real.max()
+    assert tf.sampled_spectral_radius(ctrl, Ts, 0) == pytest.approx(np.exp(rate * Ts), abs=1e-8)
+
+
+@pytest.mark.parametrize("omega, grows", [(1200.0, False), (1700.0, True)])
+def test_delay_limit_agrees_with_nonlinear_simulation(finger, omega, grows):
+    limit = tf.fastest_stable_force_loop(finger)
+    assert (omega > limit) == grows
+    ctrl = _ctrl(finger, omega=omega)
+    x0 = ctrl.equilibrium()
+    x0[0] += 1e-4  # small motor offset: stays in the linear range while it decays or grows
+    out = tf.simulate(ctrl, 0.03, lambda t: np.array([0.0]), x0=x0)
+    dev = np.abs(out.x - ctrl.equilibrium()).max(axis=1)
+    third = len(dev) // 3
+    assert (dev[-third:].max() > dev[:third].max()) == grows
