@@ -322,13 +322,25 @@ class FlexibleJoint:
 
     @property
     def parameters(self):
-        """The parameters as a dict (keys as in :data:`TABLE_12_1`)."""
+        """The parameters as a dict (keys as in :data:`TABLE_12_1`).
+
+        Examples
+        --------
+        >>> FlexibleJoint.table_12_1().parameters == TABLE_12_1
+        True
+        """
         return dataclasses.asdict(self)
 
     # -- matrices ---------------------------------------------------------------------------
     @property
     def A(self):
-        """State matrix for ``x = [q, q', theta, theta']`` (4 x 4)."""
+        """State matrix for ``x = [q, q', theta, theta']`` (4 x 4).
+
+        Examples
+        --------
+        >>> FlexibleJoint(m=1.0, b=2.0, k=4.0, d_q=0.0, d_theta=0.0).A[3]   # motor row: k/b, 0, -k/b, -d_theta/b
+        array([ 2.,  0., -2., -0.])
+        """
         m, b, k, d_q, d_t = self.m, self.b, self.k, self.d_q, self.d_theta
         return np.array([[0.0, 1.0, 0.0, 0.0],
                          [-k / m, -d_q / m, k / m, 0.0],
@@ -337,15 +349,33 @@ class FlexibleJoint:
 
     @property
     def B(self):
-        """Input matrix (4 x 1): the torque acts on the motor, ``[0, 0, 0, 1/b]^T``."""
+        """Input matrix (4 x 1): the torque acts on the motor, ``[0, 0, 0, 1/b]^T``.
+
+        Examples
+        --------
+        >>> FlexibleJoint(b=0.5).B.shape
+        (4, 1)
+        """
         return np.array([[0.0], [0.0], [0.0], [1.0 / self.b]])
 
     def state_space(self):
-        """Open-loop ``control.StateSpace`` with the full state as output."""
+        """Open-loop ``control.StateSpace`` with the full state as output.
+
+        Examples
+        --------
+        >>> FlexibleJoint.table_12_1().state_space().noutputs
+        4
+        """
         return ct.ss(self.A, self.B, np.eye(4), np.zeros((4, 1)))
 
     def open_loop_poles(self):
-        """Eigenvalues of ``A`` (one is zero: the joint can rest at any angle)."""
+        """Eigenvalues of ``A`` (one is zero: the joint can rest at any angle).
+
+        Examples
+        --------
+        >>> float(abs(FlexibleJoint.table_12_1().open_loop_poles()[-1])) < 1e-9
+        True
+        """
         return sort_poles(np.linalg.eigvals(self.A))
 
     def closed_loop_A(self, K):
@@ -369,7 +399,14 @@ class FlexibleJoint:
         return self.A - self.B @ K[None, :]
 
     def closed_loop_poles(self, K):
-        """Poles of this plant under ``u = -K x`` (sorted with :func:`sort_poles`)."""
+        """Poles of this plant under ``u = -K x`` (sorted with :func:`sort_poles`).
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint.table_12_1()
+        >>> bool(np.allclose(joint.closed_loop_poles(np.zeros(4)), joint.open_loop_poles()))   # no feedback
+        True
+        """
         return sort_poles(np.linalg.eigvals(self.closed_loop_A(K)))
 
     def real_plant_poles(self, K, **real_parameters):
@@ -399,7 +436,13 @@ class FlexibleJoint:
         return self.with_parameters(**real_parameters).closed_loop_poles(K)
 
     def characteristic_coefficients(self, K):
-        """Numeric ``[c0, c1, c2, c3]`` of ``det(sI - A + B K)`` (closed form of the sympy result)."""
+        """Numeric ``[c0, c1, c2, c3]`` of ``det(sI - A + B K)`` (closed form of the sympy result).
+
+        Examples
+        --------
+        >>> FlexibleJoint(m=1.0, b=1.0, k=1.0, d_q=0.0, d_theta=0.0).characteristic_coefficients([1, 0, 0, 0])
+        array([1., 0., 2., 0.])
+        """
         K1, K2, K3, K4 = _as_gain_row(K, 4)
         m, b, k, d_q, d_t = self.m, self.b, self.k, self.d_q, self.d_theta
         mb = m * b
@@ -495,12 +538,28 @@ class FlexibleJoint:
         return np.asarray(K, dtype=float).reshape(-1)
 
     def riccati_solution(self, Q, R):
-        """The stabilising solution ``S`` of ``S A + A^T S - S B R^-1 B^T S + Q = 0`` (scipy)."""
+        """The stabilising solution ``S`` of ``S A + A^T S - S B R^-1 B^T S + Q = 0`` (scipy).
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint.table_12_1()
+        >>> S = joint.riccati_solution(TABLE_13_1_Q, TABLE_13_1_R)
+        >>> bool(np.allclose(S, S.T) and np.all(np.linalg.eigvalsh(S) > 0))
+        True
+        """
         return scipy.linalg.solve_continuous_are(self.A, self.B, np.asarray(Q, dtype=float),
                                                  np.atleast_2d(float(np.squeeze(R))))
 
     def riccati_residual(self, S, Q, R):
-        """Left-hand side of the algebraic Riccati equation for a candidate ``S`` (zero at the solution)."""
+        """Left-hand side of the algebraic Riccati equation for a candidate ``S`` (zero at the solution).
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint(m=1.0, b=1.0, k=1.0, d_q=0.1, d_theta=0.1)
+        >>> S = joint.riccati_solution(np.eye(4), 1.0)
+        >>> bool(np.abs(joint.riccati_residual(S, np.eye(4), 1.0)).max() < 1e-9)
+        True
+        """
         S = np.asarray(S, dtype=float)
         Rinv = 1.0 / float(np.squeeze(R))
         return S @ self.A + self.A.T @ S - Rinv * S @ self.B @ self.B.T @ S + np.asarray(Q, dtype=float)
@@ -600,20 +659,45 @@ class MassSpringDamper:
 
     @property
     def A(self):
-        """State matrix (2 x 2)."""
+        """State matrix (2 x 2).
+
+        Examples
+        --------
+        >>> MassSpringDamper(m=2.0, k=4.0, d=1.0).A
+        array([[ 0. ,  1. ],
+               [-2. , -0.5]])
+        """
         return np.array([[0.0, 1.0], [-self.k / self.m, -self.d / self.m]])
 
     @property
     def B(self):
-        """Input matrix (2 x 1)."""
+        """Input matrix (2 x 1).
+
+        Examples
+        --------
+        >>> MassSpringDamper(m=2.0).B.ravel()
+        array([0. , 0.5])
+        """
         return np.array([[0.0], [1.0 / self.m]])
 
     def natural_frequency(self):
-        """Undamped natural frequency of the uncontrolled system, sqrt(k/m) (rad/s)."""
+        """Undamped natural frequency of the uncontrolled system, sqrt(k/m) (rad/s).
+
+        Examples
+        --------
+        >>> MassSpringDamper(m=1.0, k=9.0).natural_frequency()
+        3.0
+        """
         return float(np.sqrt(self.k / self.m))
 
     def damping_ratio(self):
-        """Damping ratio of the uncontrolled system, d / (2 sqrt(k m))."""
+        """Damping ratio of the uncontrolled system, d / (2 sqrt(k m)).
+
+        Examples
+        --------
+        >>> MassSpringDamper(m=1.0, k=4.0, d=2.0).damping_ratio()
+        0.5
+        """
         return float(self.d / (2.0 * np.sqrt(self.k * self.m)))
 
     def pole_placement_gains(self, omega0, xi):
@@ -641,12 +725,25 @@ class MassSpringDamper:
         return np.array([self.m * omega0 ** 2 - self.k, 2.0 * self.m * xi * omega0 - self.d])
 
     def closed_loop_A(self, K):
-        """``A - B K`` for ``u = -K x``."""
+        """``A - B K`` for ``u = -K x``.
+
+        Examples
+        --------
+        >>> MassSpringDamper(m=1.0, k=1.0, d=0.0).closed_loop_A([3.0, 2.0])
+        array([[ 0.,  1.],
+               [-4., -2.]])
+        """
         K = _as_gain_row(K, 2)
         return self.A - self.B @ K[None, :]
 
     def closed_loop_poles(self, K):
-        """Sorted eigenvalues of :meth:`closed_loop_A`."""
+        """Sorted eigenvalues of :meth:`closed_loop_A`.
+
+        Examples
+        --------
+        >>> MassSpringDamper(m=1.0, k=1.0, d=0.0).closed_loop_poles([0.0, 2.0]).real   # critically damped
+        array([-1., -1.])
+        """
         return sort_poles(np.linalg.eigvals(self.closed_loop_A(K)))
 
     def lqr_gains(self, Q, R):
@@ -662,17 +759,39 @@ class MassSpringDamper:
         return np.asarray(K, dtype=float).reshape(-1)
 
     def riccati_solution(self, Q, R):
-        """Stabilising solution of the algebraic Riccati equation (scipy)."""
+        """Stabilising solution of the algebraic Riccati equation (scipy).
+
+        Examples
+        --------
+        >>> S = MassSpringDamper(m=1.0, k=0.0, d=0.0).riccati_solution(np.diag([1.0, 0.0]), 1.0)
+        >>> S.round(6)                  # double integrator: S = [[sqrt 2, 1], [1, sqrt 2]]
+        array([[1.414214, 1.      ],
+               [1.      , 1.414214]])
+        """
         return scipy.linalg.solve_continuous_are(self.A, self.B, np.asarray(Q, dtype=float),
                                                  np.atleast_2d(float(np.squeeze(R))))
 
     def initial_response(self, K, x0, t):
         """States and input from ``x0`` under ``u = -K x`` at the times ``t`` (exact, by expm).
 
+        Parameters
+        ----------
+        K : array_like, 2 gains
+        x0 : array_like, 2 values
+            Initial position (m) and velocity (m/s).
+        t : array_like
+            Time points (s), increasing.
+
         Returns
         -------
         x : numpy.ndarray, shape (len(t), 2)
         u : numpy.ndarray, shape (len(t),)
+
+        Examples
+        --------
+        >>> x, u = MassSpringDamper().initial_response([2.0, 0.0], [1.0, 0.0], [0.0, 1.0])
+        >>> x.shape, float(u[0])
+        ((2, 2), -2.0)
         """
         K = _as_gain_row(K, 2)
         x = _propagate(self.closed_loop_A(K), np.asarray(x0, dtype=float), t)
