@@ -1,0 +1,367 @@
+"""Batch grading: ``course grade LAB SUBMISSIONS --out DIR``.
+
+Every submission becomes ``DIR/results/<id>.json`` (written once, by atomic rename); the other
+outputs -- ``DIR/grades.csv``, ``DIR/feedback/<id>.html`` and nbgrader's ``DIR/gradebook.db`` --
+are derived from the result files, so a run killed at any moment and started again grades only
+what has no result yet and then brings the derived files up to date. Student ids are data: they
+name files and database rows, and are never passed to a shell.
+"""
+from __future__ import annotations
+
+import csv
+import html
+import io
+import json
+import os
+import re
+import sys
+import tempfile
+import threading
+import time
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+from pathlib import Path
+
+__all__ = ["list_submissions", "grade_batch", "write_atomic", "render_feedback", "write_grades_csv",
+           "sync_gradebook", "load_results", "CSV_COLUMNS"]
+
+CSV_COLUMNS = ["student_id", "lab", "score", "max_score", "status", "message", "sandbox", "seconds", "notebook",
+               "graded_at"]
+_TMP_PREFIX = ".~tmp-"
+_MAX_READ = 64 << 20
+
+
+def write_atomic(path, data):
+    """Write bytes to ``path`` through a temporary file in the same folder and ``os.replace``."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX, dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def _file_stem(student_id):
+    """The file name used for a student id: the id itself when the file system allows it."""
+    if student_id and len(student_id.encode("utf-8", "surrogateescape")) <= 200 and "/" not in student_id \
+            and "\x00" not in student_id and student_id not in (".", "..") and not student_id.startswith(_TMP_PREFIX):
+        return student_id
+    import hashlib
+
+    digest = hashlib.sha256(student_id.encode("utf-8", "surrogateescape")).hexdigest()[:16]
+    return f"id-{digest}"
+
+
+def list_submissions(folder, lab):
+    """Find submissions: ``<id>/<LAB>/<nb>.ipynb`` (nbgrader layout) or ``<id>.ipynb`` (flat).
+
+    Parameters
+    ----------
+    folder : Path
+    lab : str
+
+    Returns
+    -------
+    list of (str, Path or None)
+        ``(student_id, notebook path)``, sorted by id; ``None`` when a student folder holds no notebook.
+    """
+    folder = Path(folder)
+    found = {}
+    for entry in sorted(os.scandir(folder), key=lambda e: e.name):
+        if entry.name.startswith(".") or entry.name.startswith(_TMP_PREFIX):
+            continue
+        if entry.is_dir(follow_symlinks=False):
+            lab_dir = Path(entry.path) / lab
+            if not lab_dir.is_dir():
+                continue
+            notebooks = sorted(p for p in lab_dir.glob("*.ipynb") if p.is_file())
+            preferred = [p for p in notebooks if p.stem == lab]
+            found[entry.name] = (preferred or notebooks or [None])[0]
+        elif entry.is_file(follow_symlinks=False) and entry.name.endswith(".ipynb"):
+            found.setdefault(entry.name[: -len(".ipynb")], Path(entry.path))
+    return sorted(found.items())
+
+
+def _read_capped(path, limit):
+    with open(path, "rb") as fh:
+        return fh.read(limit + 1)
+
+
+def load_results(out, lab=None):
+    """Return ``{student_id: result}`` for every complete result file in ``out/results``."""
+    results = {}
+    folder = Path(out) / "results"
+    if not folder.is_dir():
+        return results
+    for path in folder.glob("*.json"):
+        if path.name.startswith(_TMP_PREFIX):
+            continue
+        try:
+            rec = json.loads(path.read_text(encoding="utf-8", errors="surrogateescape"))
+        except (OSError, ValueError):
+            continue
+        if isinstance(rec, dict) and isinstance(rec.get("student_id"), str) and (lab is None or rec.get("lab") == lab):
+            results[rec["student_id"]] = rec
+    return results
+
+
+# --------------------------------------------------------------------------------------------
+# derived outputs
+# --------------------------------------------------------------------------------------------
+
+def render_feedback(result):
+    """Return the HTML feedback page of one result (every text escaped; no solution code, no hidden values).
+
+    Examples
+    --------
+    >>> page = render_feedback({"student_id": "<b>x</b>", "lab": "lab1", "score": 1, "max_score": 2,
+    ...                         "status": "graded", "message": "1/2 points", "checks": []})
+    >>> "<b>x</b>" in page
+    False
+    """
+    e = lambda v: html.escape(str(v), quote=True)  # noqa: E731
+    rows = []
+    for c in result.get("checks", []):
+        ok = c.get("passed")
+        rows.append(
+            f"<tr class=\"{'pass' if ok else 'fail'}\"><td>{e(c.get('name'))}{' (hidden)' if c.get('hidden') else ''}</td>"
+            f"<td>{e(', '.join(c.get('functions', [])))}</td><td>{e(format(c.get('points', 0), 'g'))}/"
+            f"{e(format(c.get('max_points', 0), 'g'))}</td><td>{'passed' if ok else e(c.get('status'))}</td>"
+            f"<td>{e(c.get('message', ''))}</td></tr>")
+    cells = "".join(f"<li>cell {e(x.get('cell'))}: {e(x.get('error'))}</li>" for x in result.get("cell_errors", []))
+    return (
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+        f"<title>Feedback: {e(result.get('lab'))} for {e(result.get('student_id'))}</title>"
+        "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}td,th{border:1px solid #ccc;"
+        "padding:.3em;vertical-align:top}table{border-collapse:collapse}.pass td{background:#eef8ee}"
+        ".fail td{background:#fbeeee}</style></head><body>\n"
+        f"<h1>{e(result.get('lab'))}: {e(format(result.get('score', 0), 'g'))} / "
+        f"{e(format(result.get('max_score', 0), 'g'))} points</h1>\n"
+        f"<p>Student: {e(result.get('student_id'))}. Status: {e(result.get('status'))}. {e(result.get('message'))}</p>\n"
+        "<table><tr><th>check</th><th>function</th><th>points</th><th>result</th><th>message</th></tr>\n"
+        + "\n".join(rows) + "\n</table>\n"
+        + (f"<h2>Cells that raised errors</h2><ul>{cells}</ul>\n" if cells else "")
+        + "</body></html>\n")
+
+
+def write_grades_csv(out, results):
+    """Rewrite ``out/grades.csv`` (atomically) from the result records, sorted by student id."""
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=CSV_COLUMNS, extrasaction="ignore", lineterminator="\n")
+    writer.writeheader()
+    for sid in sorted(results):
+        rec = results[sid]
+        writer.writerow({k: rec.get(k, "") for k in CSV_COLUMNS})
+    write_atomic(Path(out) / "grades.csv", buf.getvalue().encode("utf-8", "surrogateescape"))
+
+
+def _grade_cells(root, lab, module):
+    """``(notebook name, [(grade_id, points, functions)])`` from the instructor notebook's test cells."""
+    from autograder import course_check, framework, runner
+
+    sol = Path(root) / "solutions" / lab
+    paths = sorted(sol.glob("*.ipynb")) if sol.is_dir() else []
+    preferred = [p for p in paths if p.stem == lab] or paths
+    if preferred:
+        nb = runner.read_notebook(preferred[0])
+        cells = course_check._test_cell_functions(nb)
+        if cells:
+            return preferred[0].stem, cells
+    names = sorted({n for f in framework.checks_of(module) for n in f.__check__.functions})
+    return lab, [("autograder", runner.max_score(module), names)]
+
+
+def _cell_scores(result, cells):
+    scores = {}
+    for grade_id, _points, names in cells:
+        scores[grade_id] = sum(c.get("points", 0.0) for c in result.get("checks", [])
+                               if set(c.get("functions", [])) & set(names))
+    return scores
+
+
+def sync_gradebook(out, lab, results, cells_spec, only=None):
+    """Record scores in nbgrader's ``out/gradebook.db`` through nbgrader's API (idempotent).
+
+    Parameters
+    ----------
+    out : Path
+    lab : str
+    results : dict
+        ``{student_id: result}``.
+    cells_spec : (str, list)
+        Notebook name and its grade cells (see :func:`_grade_cells`).
+    only : iterable of str, optional
+        Limit to these student ids.
+    """
+    from nbgrader.api import Gradebook, MissingEntry
+
+    # nbgrader runs the `alembic` script of its own environment to check the database schema
+    bindir = str(Path(sys.executable).parent)
+    if bindir not in os.environ.get("PATH", "").split(os.pathsep):
+        os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
+    nb_name, cells = cells_spec
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        _sync(Gradebook, MissingEntry, out, lab, results, nb_name, cells, only)
+
+
+def _sync(Gradebook, MissingEntry, out, lab, results, nb_name, cells, only):
+    with Gradebook(f"sqlite:///{Path(out).resolve() / 'gradebook.db'}") as gb:
+        gb.update_or_create_assignment(lab)
+        gb.update_or_create_notebook(nb_name, lab)
+        for grade_id, points, _names in cells:
+            gb.update_or_create_grade_cell(grade_id, nb_name, lab, max_score=float(points), cell_type="code")
+        for sid in sorted(only if only is not None else results):
+            rec = results[sid]
+            gb.update_or_create_student(sid)
+            try:
+                gb.find_submission(lab, sid)
+            except MissingEntry:
+                gb.add_submission(lab, sid)
+            scores = _cell_scores(rec, cells)
+            for grade_id, _points, _names in cells:
+                grade = gb.find_grade(grade_id, nb_name, lab, sid)
+                grade.auto_score = float(scores.get(grade_id, 0.0))
+                grade.needs_manual_grade = False
+        gb.db.commit()
+
+
+# --------------------------------------------------------------------------------------------
+# the batch
+# --------------------------------------------------------------------------------------------
+
+def _progress(total, initial, enabled):
+    try:
+        from tqdm import tqdm
+
+        return tqdm(total=total, initial=initial, unit="nb", desc="grading", disable=not enabled, file=sys.stderr,
+                    dynamic_ncols=True)
+    except ImportError:  # pragma: no cover
+        return None
+
+
+def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, limits=None, use_bwrap=None,
+                progress=True, log=print):
+    """Grade every submission of ``lab`` in ``submissions`` into ``out`` (resumable).
+
+    Parameters
+    ----------
+    lab : str
+    submissions : Path
+    out : Path
+    root : Path, optional
+        Course folder (checks, solutions, labs).
+    jobs : int, optional
+        Concurrent children (default: all cores).
+    scheduler : str, optional
+        dask.distributed scheduler address; the grading units then run on its workers.
+    limits : autograder.sandbox.Limits, optional
+    use_bwrap : bool or None, optional
+    progress : bool, optional
+        Show a tqdm progress bar on stderr.
+    log : callable, optional
+
+    Returns
+    -------
+    dict
+        ``{"graded": n_new, "skipped": n_resumed, "results": {id: result}}``.
+    """
+    from autograder import runner
+    from autograder.sandbox import Limits
+
+    root = Path(root or runner.course_root()).resolve()
+    submissions, out = Path(submissions).resolve(), Path(out).resolve()
+    limits = limits or Limits()
+    for sub in ("results", "feedback"):
+        (out / sub).mkdir(parents=True, exist_ok=True)
+    for stale in list((out / "results").glob(_TMP_PREFIX + "*")) + list((out / "feedback").glob(_TMP_PREFIX + "*")):
+        stale.unlink(missing_ok=True)
+    module = runner.load_checks(lab, root)
+    cells_spec = _grade_cells(root, lab, module)
+    subs = list_submissions(submissions, lab)
+    results = load_results(out, lab)
+    todo = [(sid, path) for sid, path in subs if sid not in results]
+    skipped = len(subs) - len(todo)
+    if skipped:
+        log(f"resuming: {skipped} of {len(subs)} submissions already graded")
+    # derived files of results written before an interruption
+    _finish_derived(out, lab, results, cells_spec, [sid for sid, _ in subs if sid in results])
+    bar = _progress(len(subs), skipped, progress)
+    lock = threading.Lock()
+    new = []
+
+    def record(result):
+        sid = result["student_id"]
+        stem = _file_stem(sid)
+        data = json.dumps(result, indent=1, ensure_ascii=False, allow_nan=False).encode("utf-8", "surrogateescape")
+        write_atomic(out / "results" / f"{stem}.json", data)
+        write_atomic(out / "feedback" / f"{stem}.html", render_feedback(result).encode("utf-8", "surrogateescape"))
+        with lock:
+            results[sid] = result
+            new.append(sid)
+            if bar is not None:
+                bar.update(1)
+
+    def load(path):
+        if path is None:
+            return None
+        try:
+            return _read_capped(path, int(limits.max_notebook_mb * (1 << 20)))
+        except OSError:
+            return b""
+
+    if todo:
+        if scheduler:
+            _run_dask(scheduler, lab, root, todo, load, record, limits, use_bwrap, jobs)
+        else:
+            from autograder.grading import Grader
+
+            hide = [submissions, out]
+            with Grader(lab, root, jobs=jobs, limits=limits, use_bwrap=use_bwrap, hide=hide) as grader:
+                with ThreadPoolExecutor(max_workers=grader.jobs) as pool:
+                    pending = set()
+                    it = iter(todo)
+                    # keep only a few submissions in flight so memory stays flat for large classes
+                    for sid, path in it:
+                        pending.add(pool.submit(lambda s=sid, p=path: record(grader.grade(s, load(p), _name(p)))))
+                        if len(pending) >= 2 * grader.jobs:
+                            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                            for f in done:
+                                f.result()
+                    for f in pending:
+                        f.result()
+    if bar is not None:
+        bar.close()
+    _finish_derived(out, lab, results, cells_spec, new)
+    return {"graded": len(new), "skipped": skipped, "results": results}
+
+
+def _name(path):
+    return path.name if path is not None else None
+
+
+def _finish_derived(out, lab, results, cells_spec, ids):
+    write_grades_csv(out, results)
+    if ids:
+        sync_gradebook(out, lab, results, cells_spec, only=ids)
+
+
+def _run_dask(address, lab, root, todo, load, record, limits, use_bwrap, jobs):
+    from dask.distributed import Client, as_completed
+
+    from autograder.grading import grade_unit
+
+    with Client(address) as client:
+        futures = [client.submit(grade_unit, lab, str(root), sid, load(path), _name(path), limits.to_dict(), use_bwrap,
+                                 jobs or 2, pure=False, key=f"grade-{i}") for i, (sid, path) in enumerate(todo)]
+        for future in as_completed(futures):
+            record(future.result())

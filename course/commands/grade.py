@@ -1,0 +1,54 @@
+"""``course grade``: grade a class's submissions of one lab in the sandbox (resumable, parallel)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+HELP = "Grade submissions (<id>/<LAB>/<nb>.ipynb or <id>.ipynb) into grades.csv, results/, feedback/, gradebook.db."
+
+
+def add_arguments(parser):
+    parser.add_argument("lab", metavar="LAB")
+    parser.add_argument("submissions", metavar="SUBMISSIONS", type=Path)
+    parser.add_argument("--out", type=Path, required=True, help="output folder")
+    parser.add_argument("--jobs", type=int, default=None, help="concurrent submissions (default: all cores)")
+    parser.add_argument("--scheduler", default=None, help="dask.distributed scheduler address for scale-out")
+    parser.add_argument("--root", type=Path, default=None, help="course folder (default: this repository)")
+    parser.add_argument("--no-bwrap", action="store_true", help="resource limits only, even if bubblewrap is installed")
+    parser.add_argument("--cell-timeout", type=float, default=None, help="seconds per notebook cell")
+    parser.add_argument("--call-timeout", type=float, default=None, help="upper bound in seconds for one function call")
+    parser.add_argument("--notebook-timeout", type=float, default=None, help="seconds for all cells of a notebook")
+    parser.add_argument("--submission-timeout", type=float, default=None, help="seconds for one submission overall")
+    parser.add_argument("--memory-mb", type=int, default=None, help="memory per submission on top of the libraries")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def run(args):
+    from autograder import batch, runner
+    from autograder.sandbox import Limits, bwrap_path
+
+    limits = Limits()
+    for field in ("cell_timeout", "call_timeout", "notebook_timeout", "submission_timeout", "memory_mb"):
+        value = getattr(args, field)
+        if value is not None:
+            setattr(limits, field, value)
+    if not args.submissions.is_dir():
+        print(f"course grade: {args.submissions} is not a folder")
+        return 2
+    use_bwrap = False if args.no_bwrap else None
+    if use_bwrap is None and not bwrap_path():
+        print("course grade: bubblewrap (bwrap) is not installed: grading with resource limits only")
+    try:
+        runner.load_checks(args.lab, args.root)
+    except LookupError as exc:
+        print(f"course grade: {exc}")
+        return 2
+    summary = batch.grade_batch(args.lab, args.submissions, args.out, root=args.root, jobs=args.jobs,
+                                scheduler=args.scheduler, limits=limits, use_bwrap=use_bwrap,
+                                progress=not args.quiet)
+    results = summary["results"]
+    statuses = {}
+    for rec in results.values():
+        statuses[rec["status"]] = statuses.get(rec["status"], 0) + 1
+    print(f"graded {summary['graded']} new, {summary['skipped']} already done; "
+          + ", ".join(f"{n} {k}" for k, n in sorted(statuses.items())) + f" -> {args.out / 'grades.csv'}")
+    return 0

@@ -1,0 +1,147 @@
+"""Tests of the sandboxed grading unit on the toy lab: correct, partial, wrong and broken work, and
+each failure kind (missing, wrong type, NaN, exception, timeout, crash) costing only its own checks."""
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from autograder import synth
+from autograder.grading import Grader
+from autograder.sandbox import Limits, bwrap_path
+
+TOY = Path(__file__).parent / "fixtures" / "toycourse"
+LIMITS = Limits(cell_timeout=2, call_timeout=2, notebook_timeout=20, submission_timeout=60, restarts=3)
+RELEASED, SOLUTION = synth.load_lab(TOY, "toylab")
+FULL = synth.fill(RELEASED, SOLUTION)
+
+
+@pytest.fixture(scope="module")
+def grader():
+    with Grader("toylab", TOY, jobs=2, limits=LIMITS) as g:
+        yield g
+
+
+def grade(grader, nb, sid="ana"):
+    data = nb if isinstance(nb, bytes) else synth.to_bytes(nb)
+    return grader.grade(sid, data, "toylab.ipynb")
+
+
+def by_function(result):
+    out = {}
+    for c in result["checks"]:
+        for f in c["functions"]:
+            out.setdefault(f, []).append(c)
+    return out
+
+
+def test_sandbox_kind_is_reported(grader):
+    res = grade(grader, FULL)
+    assert res["sandbox"] == ("bwrap" if bwrap_path() else "rlimits")
+    assert res["score"] == res["max_score"] == 6.0 and res["status"] == "graded"
+
+
+def test_released_partial_wrong_and_broken(grader):
+    assert grade(grader, RELEASED)["score"] == 0.0
+    partial = grade(grader, synth.fill(RELEASED, SOLUTION, ["dc_gain"]))
+    assert partial["score"] == 3.0 and "not yet done" in partial["message"]
+    mutant = (TOY / "autograder/mutants/toylab/negated_roots.py").read_text()
+    wrong = grade(grader, synth.append(FULL, mutant))
+    assert wrong["score"] == 3.0
+    assert {c["name"] for c in wrong["checks"] if not c["passed"]} == {"test_poles_second_order", "test_poles_third_order"}
+    broken = synth.append(FULL, "def poles(den):\n    return [1, 2\n")
+    res = grade(grader, broken)
+    assert res["score"] == 6.0 and "SyntaxError" in res["message"]  # the earlier definition still counts
+
+
+@pytest.mark.parametrize("body, status, needle", [
+    ("return 'abc'", "failed", "Return numbers"),
+    ("return object()", "wrong type", "returned a value the grader cannot use"),
+    ("return float('nan') * np.ones(len(den) - 1)", "failed", "NaN"),
+    ("return 1 / 0", "exception", "ZeroDivisionError"),
+    ("while True:\n        pass", "timeout", "did not return in time"),
+])
+def test_failure_kinds_cost_only_their_checks(grader, body, status, needle):
+    nb = synth.append(FULL, f"def poles(den):\n    {body}\n")
+    res = grade(grader, nb)
+    checks = by_function(res)
+    assert all(c["passed"] for c in checks["dc_gain"])
+    assert all(not c["passed"] and c["status"] == status for c in checks["poles"]), res["checks"]
+    assert needle in checks["poles"][0]["message"]
+    assert res["score"] == 3.0
+
+
+def test_missing_function_is_named(grader):
+    nb = synth.append(FULL, "del poles")
+    res = grade(grader, nb)
+    poles = by_function(res)["poles"]
+    assert all(c["status"] == "missing" for c in poles) and "No function named poles" in poles[0]["message"]
+    assert res["score"] == 3.0
+
+
+def test_a_call_that_kills_its_process_or_ignores_the_alarm(grader):
+    exits = synth.append(FULL, "import os\ndef poles(den):\n    os._exit(3)\n")
+    res = grade(grader, exits)
+    assert res["score"] == 3.0
+    assert "exited with code 3" in by_function(res)["poles"][0]["message"]
+    stubborn = synth.append(FULL, "def poles(den):\n    while True:\n        try:\n            while True: pass\n"
+                                  "        except BaseException:\n            pass\n")
+    res = grade(grader, stubborn)
+    assert res["score"] == 3.0 and by_function(res)["poles"][0]["status"] == "timeout"
+
+
+def test_a_cell_that_crashes_or_hangs_is_skipped_and_the_rest_graded(grader):
+    nb = synth.append(FULL, "import os\nos._exit(0)", "import signal\nsignal.signal(signal.SIGALRM, signal.SIG_IGN)\n"
+                                                     "while True: pass")
+    res = grade(grader, nb)
+    assert res["score"] == 6.0
+    errors = " ".join(e["error"] for e in res["cell_errors"])
+    assert "exited with code 0" in errors and "did not finish" in errors
+
+
+def test_invalid_files(grader):
+    for data, needle in [(b"", "empty"), (b"\x00\xff" * 10, "not text"), (b'{"cells": [', "truncated")]:
+        res = grade(grader, data)
+        assert res["status"] == "invalid" and needle in res["message"] and res["score"] == 0
+        assert res["max_score"] == 6.0
+
+
+def probe(grader, code):
+    """Run ``code`` (which sets ``result``) inside the sandbox and return ``result`` via a graded call."""
+    nb = synth.append(FULL, "def dc_gain(num, den):\n" + "\n".join("    " + ln for ln in code.split("\n"))
+                      + "\n    return result\n")
+    res = grade(grader, nb)
+    msg = by_function(res)["dc_gain"][0]["message"]
+    return msg
+
+
+@pytest.mark.skipif(not bwrap_path(), reason="bubblewrap not installed")
+def test_sandbox_isolation_seen_from_inside(grader):
+    # The probe returns a string; the check fails and the message shows what came back.
+    msg = probe(grader, "import os, socket\nr = []\n"
+                        "r.append('uid=%d' % os.getuid())\n"
+                        f"r.append('sol=%s' % os.path.exists({str(TOY / 'solutions')!r}))\n"
+                        "r.append('checks=%s' % os.listdir(os.path.join(os.path.dirname(__import__('autograder').__file__), 'checks')))\n"
+                        "s = socket.socket()\ns.settimeout(1)\n"
+                        "try:\n    s.connect(('1.1.1.1', 80)); r.append('net=yes')\nexcept OSError:\n    r.append('net=no')\n"
+                        "try:\n    open('/usr/evil', 'w'); r.append('rw=yes')\nexcept OSError:\n    r.append('rw=no')\n"
+                        "r.append('pids=%d' % len([p for p in os.listdir('/proc') if p.isdigit()]))\n"
+                        "result = ' '.join(r)")
+    assert "uid=0" not in msg and "uid=6100" in msg
+    assert "sol=False" in msg and "checks=[]" in msg and "net=no" in msg and "rw=no" in msg
+    assert "pids=2" in msg  # its own PID namespace: the namespace init and itself
+
+
+def test_private_tmp_per_submission(grader):
+    first = probe(grader, "open('/tmp/leak.txt', 'w').write('secret')\nresult = 'written'")
+    assert "written" in first
+    second = probe(grader, "import os\nresult = 'seen=%s' % os.path.exists('/tmp/leak.txt')")
+    assert "seen=False" in second
+    assert not Path("/tmp/leak.txt").exists()
+
+
+def test_student_id_seeds_the_notebook_and_is_only_data(grader):
+    msg = grader.grade("$(touch /tmp/pwned) 'o\"k' Ελένη", synth.to_bytes(synth.append(
+        FULL, "import os\ndef dc_gain(num, den):\n    return os.environ['COURSE_STUDENT_ID']\n")), None)
+    assert "Ελένη" in json.dumps(msg, ensure_ascii=False)
+    assert not Path("/tmp/pwned").exists()
