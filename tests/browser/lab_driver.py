@@ -544,6 +544,10 @@ class NotebookPage:
         """, self.path)
         time.sleep(0.2)
 
+    def scroll_to_cell(self, index):
+        self._js("arguments[0].scrollIntoView({block: 'start'});", self.cell_element(index))
+        time.sleep(0.2)
+
     def focus_notebook(self):
         """Click the notebook's tab so menu commands act on it."""
         tabs = [t for t in self._find(".lm-DockPanel-tabBar .lm-TabBar-tab")

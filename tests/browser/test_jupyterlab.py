@@ -118,7 +118,22 @@ def lab_root(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def lab_server(lab_root):
+def headless(request, lab_root):
+    """Headless runs of the selected released labs, started in the background while the browser works."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    wanted = [item.callspec.params["rel"] for item in request.session.items
+              if item.originalname == "test_released_lab_in_jupyterlab" and hasattr(item, "callspec")]
+    pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="headless-lab")
+    futures = {rel: pool.submit(headless_outputs, lab_root, rel) for rel in wanted}
+    yield futures
+    for f in futures.values():
+        f.cancel()
+    pool.shutdown(wait=True)  # a running execution finishes and its kernel is shut down by nbclient
+
+
+@pytest.fixture(scope="module")
+def lab_server(lab_root, headless):
     _require_browser()
     (SHOTS / "summary.txt").unlink(missing_ok=True)
     server = LabServer(lab_root, ARTIFACTS / "browser" / "jupyter-server.log", env={"COURSE_FAST": "1"}).start()
@@ -205,7 +220,11 @@ def run_notebook(driver, server, rel, timeout=300):
     start = time.monotonic()
     with opened(driver, server, rel) as page:
         run = page.wait_rendered(page.run_all_from_menu(timeout=timeout))
-        page.scroll_to_first_output()
+        errors = run.errors()
+        if errors:
+            page.scroll_to_cell(errors[0][0])
+        else:
+            page.scroll_to_first_output()
         page.screenshot(rel.replace("/", "__").removesuffix(".ipynb") + ".png")
     record(rel, run, time.monotonic() - start)
     return run
@@ -267,13 +286,11 @@ def headless_outputs(root, rel, timeout=300):
 
     path = root / rel
     nb = nbformat.read(path, as_version=4)
-    env_backend = os.environ.pop("MPLBACKEND", None)  # same as the JupyterLab kernel: the inline backend
-    try:
-        NotebookClient(nb, timeout=timeout, kernel_name="python3", allow_errors=True,
-                       resources={"metadata": {"path": str(path.parent)}}).execute()
-    finally:
-        if env_backend is not None:
-            os.environ["MPLBACKEND"] = env_backend
+    # The same environment as the JupyterLab kernels: inline figures (no MPLBACKEND), COURSE_FAST.
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    env["COURSE_FAST"] = "1"
+    NotebookClient(nb, timeout=timeout, kernel_name="python3", allow_errors=True,
+                   resources={"metadata": {"path": str(path.parent)}}).execute(env=env)
     counts = []
     for cell in nb.cells:
         outs = cell.get("outputs", []) if cell.cell_type == "code" else []
@@ -284,10 +301,16 @@ def headless_outputs(root, rel, timeout=300):
 
 
 @pytest.mark.parametrize("rel", LABS, ids=[Path(p).parent.name + "-" + Path(p).stem for p in LABS])
-def test_released_lab_in_jupyterlab(browser, lab_server, lab_root, rel):
-    expected = headless_outputs(lab_root, rel)
+def test_released_lab_in_jupyterlab(browser, lab_server, headless, rel):
     run = run_notebook(browser, lab_server, rel)
     assert_ran_cleanly(run)
+    released = nbformat.read(REPO / rel, as_version=4)
+    for i in _check_cells(released):  # nothing is written yet: every public check says so
+        rows = parse_check_table(run.cells[i]["output_text"])
+        assert rows, f"{rel}: cell {i} `check()` printed no table: {run.cells[i]['output_text'][:500]!r}"
+        wrong = [r for r in rows if r[3] != "not yet done"]
+        assert not wrong, f"{rel}: in the released lab every check should be 'not yet done', got {wrong}"
+    expected = headless[rel].result(timeout=600)
     short = []
     for cell, (images, widgets) in zip(run.cells, expected):
         if cell["dom_images"] < images or cell["dom_widgets"] < widgets:
@@ -322,6 +345,11 @@ def parse_check_table(text):
     return rows
 
 
+def _check_cells(nb):
+    return [i for i, c in enumerate(nb.cells)
+            if c.cell_type == "code" and re.fullmatch(r"\s*check\(\s*\)\s*", c.source)]
+
+
 def _fill_in_candidate(solution_nb, released_nb, public_functions):
     """First solution cell that defines one public-checked function and uses no other graded function."""
     released_ids = {c.metadata.get("nbgrader", {}).get("grade_id"): i for i, c in enumerate(released_nb.cells)}
@@ -350,8 +378,7 @@ def test_student_fills_in_one_function_and_runs_check(browser, lab_server):
     rel = f"labs/{FILL_IN_LAB}/{FILL_IN_LAB}.ipynb"
     released = nbformat.read(REPO / rel, as_version=4)
     solution = nbformat.read(REPO / "solutions" / FILL_IN_LAB / f"{FILL_IN_LAB}.ipynb", as_version=4)
-    check_cells = [i for i, c in enumerate(released.cells)
-                   if c.cell_type == "code" and re.fullmatch(r"\s*check\(\s*\)\s*", c.source)]
+    check_cells = _check_cells(released)
     assert check_cells, f"{rel} has no cell that is just `check()`"
     check_index = check_cells[-1]
 
