@@ -239,14 +239,20 @@ def _check_response(student, params, Q, R, q_des, t_end):
         fail(f"expected x with one row per time point and 4 columns, shape ({t.size}, 4); got shape {x.shape}",
              what="states of the set-point response", inputs=inputs)
     x_ref, u_ref = plant.setpoint_response(K, q_des, t)
-    scale_x, scale_u = abs(q_des), float(np.abs(u_ref).max())
-    expect_close(x[-1, [0, 2]], x_ref[-1, [0, 2]], rtol=1e-3, atol=1e-3 * scale_x,
+    # 1 % of each signal's range: loose enough for an ODE solver at its default tolerances,
+    # far tighter than any wrong set point, sign or feedback
+    scale_x = np.abs(x_ref).max(axis=0)
+    scale_u = float(np.abs(u_ref).max())
+    expect_close(x[-1, [0, 2]], x_ref[-1, [0, 2]], rtol=1e-2, atol=1e-2 * abs(q_des),
                  what="link and motor positions at the end (both should reach q_des)", inputs=inputs,
                  hint="Feed back the error: u = -K (x - x_des) with x_des = [q_des, 0, q_des, 0].")
-    expect_close(x, x_ref, rtol=1e-3, atol=1e-3 * scale_x, what="states x(t), one row per time point",
+    x = np.asarray(x, dtype=float)
+    expect_close(x / scale_x, x_ref / scale_x, rtol=0.0, atol=1e-2,
+                 what="states x(t), one row per time point, each column divided by its largest magnitude",
                  inputs=inputs)
-    expect_close(np.asarray(u, dtype=float).reshape(-1), u_ref, rtol=1e-3, atol=1e-3 * scale_u,
-                 what="motor torque u(t) = -K (x(t) - x_des)", inputs=inputs)
+    expect_close(np.asarray(u, dtype=float).reshape(-1) / scale_u, u_ref / scale_u, rtol=0.0, atol=1e-2,
+                 what="motor torque u(t) = -K (x(t) - x_des), divided by its largest magnitude", inputs=inputs,
+                 hint="u is what the controller commands: -K (x - x_des), not +K (x - x_des).")
 
 
 @check("setpoint_response", points=2)
