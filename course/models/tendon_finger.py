@@ -1036,7 +1036,7 @@ def _rhs(finger, tau, link_locked):
 
 
 def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CONTROL_DELAY,
-             delay_samples=1, link_locked=False, rtol=1e-6, atol=1e-9):
+             delay_samples=1, link_locked=False, rtol=1e-6, atol=1e-9, law=None):
     """Simulate the finger under ``ctrl`` with a sample-and-hold controller and a control delay.
 
     Every ``sample_time`` the controller reads the state and computes the motor torques; they are
@@ -1059,6 +1059,11 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
     delay_samples : int
     link_locked : bool
         Hold the joints still (force experiments on a clamped finger).
+    rtol, atol : float
+        Tolerances of ``solve_ivp``.
+    law : callable, optional
+        ``law(x, reference_value) -> motor torques`` to use instead of ``ctrl``'s own law (``ctrl``
+        still supplies the finger and the rest state), e.g. a controller written in a lab.
 
     Returns
     -------
@@ -1079,7 +1084,8 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
     m, n = fg.m, fg.n
     if mode not in ("position", "force"):
         raise ValueError(f"expected mode 'position' or 'force', got {mode!r}")
-    law = ctrl.motor_torque_for_position if mode == "position" else ctrl.motor_torque_for_forces
+    if law is None:
+        law = ctrl.motor_torque_for_position if mode == "position" else ctrl.motor_torque_for_forces
     x = ctrl.equilibrium() if x0 is None else np.asarray(x0, float).copy()
 
     if sample_time is None:

@@ -1,0 +1,301 @@
+"""Checks of lab 5, "Tendon-driven finger": every expected value comes from course.models.tendon_finger."""
+import numpy as np
+
+from autograder.framework import check, expect_close, expect_true, fail
+from course.models import tendon_finger as tf
+
+LAB = "lab5"
+
+
+# ---------------------------------------------------------------------------------------------
+# random inputs
+# ---------------------------------------------------------------------------------------------
+
+def _force_inputs(rng, m=2):
+    """A motor state near a tendon target, with velocities of both signs so friction matters."""
+    r = rng.uniform(3e-3, 8e-3, m)
+    theta = rng.uniform(-1.0, 1.0, m)
+    return {
+        "theta": theta,
+        "theta_dot": rng.choice([-1.0, 1.0], m) * rng.uniform(0.5, 5.0, m),
+        "theta_des": theta + rng.uniform(-0.05, 0.05, m),
+        "f_des": rng.uniform(5.0, 40.0, m),
+        "pulley": r,
+        "Kp": float(rng.uniform(500.0, 5000.0)),
+        "Kd": float(rng.uniform(5.0, 50.0)),
+        "viscous": float(rng.uniform(5e-4, 5e-3)),
+        "coulomb": float(rng.uniform(0.005, 0.05)),
+    }
+
+
+def _reference_force_torque(a):
+    b_hat = tf.friction_compensation(a["theta_dot"], a["pulley"], a["viscous"], a["coulomb"])
+    return tf.force_control_torque(a["theta"], a["theta_dot"], a["theta_des"], a["f_des"], a["pulley"],
+                                   a["Kp"], a["Kd"], b_hat)
+
+
+def _impedance_inputs(rng, n):
+    A = rng.normal(size=(n, n))
+    return {
+        "q": rng.uniform(-0.5, 0.5, n),
+        "q_dot": rng.choice([-1.0, 1.0], n) * rng.uniform(0.5, 3.0, n),
+        "q_des": rng.uniform(-0.5, 0.5, n),
+        "Kp_imp": np.diag(rng.uniform(1e-3, 1e-1, n)) if n > 1 else float(rng.uniform(1e-3, 1e-1)),
+        "Kd_imp": (A @ A.T * 1e-4 + np.eye(n) * 1e-4) if n > 1 else float(rng.uniform(1e-5, 1e-3)),
+    }
+
+
+def _coupling(rng, kind):
+    """Coupling matrices m x n with a positive null-space direction (every tendon can keep pulling)."""
+    if kind == "pair":
+        r = float(rng.uniform(3e-3, 8e-3))
+        return np.array([[r], [-r]])
+    # three tendons on two joints: two flexors with different moment arms, one extensor over both
+    a = rng.uniform(4e-3, 8e-3, 2)
+    b = rng.uniform(1e-3, 3e-3)
+    return np.array([[a[0], 0.0], [b, a[1]], [-(a[0] + b) * rng.uniform(0.9, 1.1), -a[1] * rng.uniform(0.9, 1.1)]])
+
+
+def _controller(rng, pretension=None):
+    """A two-time-scale controller on the kit's finger with randomised gains."""
+    fg = tf.default_finger()
+    w = float(rng.uniform(600.0, 1300.0))
+    Kp, Kd = tf.force_gains_for_bandwidth(fg, w)
+    Kpi, Kdi = tf.impedance_gains(fg, float(rng.uniform(1e-3, 8e-3)), float(rng.uniform(0.2, 0.5)))
+    f0 = float(rng.uniform(5.0, 60.0)) if pretension is None else pretension
+    return tf.FingerController(fg, Kp, Kd, Kpi, Kdi, pretension=f0)
+
+
+def _cascade_inputs(rng, n, m):
+    A = rng.normal(size=(n, n))
+    Kd = A @ A.T + rng.uniform(0.05, 0.5) * np.eye(n)
+    P = rng.normal(size=(m, n))
+    C = rng.normal(size=(m, m))
+    G = C @ C.T + rng.uniform(0.05, 0.5) * np.eye(m)
+    return Kd, P, G
+
+
+# ---------------------------------------------------------------------------------------------
+# A. tendon force PD law
+# ---------------------------------------------------------------------------------------------
+
+_FORCE_ARGS = ("theta", "theta_dot", "theta_des", "f_des", "pulley", "Kp", "Kd", "viscous", "coulomb")
+
+
+def _check_force(student, a):
+    got = student.call("tendon_force_torque", *[a[k] for k in _FORCE_ARGS])
+    expect_close(got, _reference_force_torque(a), rtol=1e-8, atol=1e-12, what="motor torques tau_m in N m",
+                 inputs=a, function="tendon_force_torque",
+                 hint="Inside the bracket everything is a tendon force (N): the feedforward f_des, the PD terms, and "
+                      "the friction estimate (viscous theta' + coulomb sign(theta')) divided by the pulley radius; "
+                      "E^T turns the bracket into torques.")
+
+
+@check("tendon_force_torque", points=1)
+def test_force_torque_public(student, rng):
+    _check_force(student, _force_inputs(rng))
+
+
+@check("tendon_force_torque", points=2, hidden=True)
+def test_force_torque_hidden(student, rng):
+    for m in (1, 2, 3):
+        _check_force(student, _force_inputs(rng, m))
+    # at rest on target only the feedforward is left: tau = r f_des
+    a = _force_inputs(rng)
+    a["theta_des"], a["theta_dot"] = a["theta"].copy(), np.zeros(2)
+    _check_force(student, a)
+
+
+# ---------------------------------------------------------------------------------------------
+# B. joint impedance torque
+# ---------------------------------------------------------------------------------------------
+
+def _check_impedance(student, a):
+    got = student.call("impedance_torque", a["q"], a["q_dot"], a["q_des"], a["Kp_imp"], a["Kd_imp"])
+    expected = tf.impedance_torque(a["q"], a["q_dot"], a["q_des"], a["Kp_imp"], a["Kd_imp"])
+    expect_close(got, expected, rtol=1e-8, atol=1e-14, what="joint torques tau_des in N m", inputs=a,
+                 function="impedance_torque",
+                 hint="The stiffness acts on the position error q_des - q, the damping on the velocity error "
+                      "q_dot_des - q_dot (here q_dot_des = 0).")
+
+
+@check("impedance_torque", points=1)
+def test_impedance_public(student, rng):
+    _check_impedance(student, _impedance_inputs(rng, 1))
+
+
+@check("impedance_torque", points=2, hidden=True)
+def test_impedance_hidden(student, rng):
+    _check_impedance(student, _impedance_inputs(rng, 1))
+    _check_impedance(student, _impedance_inputs(rng, 2))
+
+
+# ---------------------------------------------------------------------------------------------
+# C. tendon forces from the pseudo-inverse
+# ---------------------------------------------------------------------------------------------
+
+def _check_tendon_forces(student, tau, P, pretension):
+    inputs = {"tau": tau, "P": P, "pretension": pretension}
+    got = student.call("tendon_forces", tau, P, pretension)
+    arr = np.asarray(got, dtype=float) if got is not None else None
+    if arr is None or arr.shape != (P.shape[0],):
+        fail(f"expected one force per tendon, a vector of {P.shape[0]} numbers", what="tendon forces",
+             inputs=inputs, function="tendon_forces")
+    expect_close(P.T @ arr, tau, rtol=1e-6, atol=1e-9, what="joint torques P^T f produced by your tendon forces",
+                 inputs=inputs, function="tendon_forces",
+                 hint="The part that makes the torque is pinv(P^T) tau; the pretension must lie in the null space of P^T.")
+    expect_true(bool(arr.min() >= -1e-9), "a tendon cannot push: every force must be >= 0", what="tendon forces",
+                inputs=inputs, function="tendon_forces")
+    expect_close(arr, tf.tendon_forces(tau, P, pretension), rtol=1e-6, atol=1e-9,
+                 what="tendon forces in N (pseudo-inverse part plus alpha h, h > 0 with P^T h = 0 and min(h) = 1, "
+                      "alpha = the pretension unless a tendon would go below 0)",
+                 inputs=inputs, function="tendon_forces")
+
+
+@check("tendon_forces", points=1)
+def test_tendon_forces_public(student, rng):
+    P = _coupling(rng, "pair")
+    _check_tendon_forces(student, np.array([rng.uniform(-0.05, 0.05)]), P, float(rng.uniform(10.0, 30.0)))
+    P3 = _coupling(rng, "three")
+    _check_tendon_forces(student, rng.uniform(-0.02, 0.02, 2), P3, float(rng.uniform(10.0, 30.0)))
+
+
+@check("tendon_forces", points=2, hidden=True)
+def test_tendon_forces_hidden(student, rng):
+    P = _coupling(rng, "pair")
+    # a torque so large that the pretension alone would leave one tendon pushing
+    _check_tendon_forces(student, np.array([P[0, 0] * rng.uniform(60.0, 120.0)]), P, 20.0)
+    P3 = _coupling(rng, "three")
+    _check_tendon_forces(student, rng.uniform(-0.02, 0.02, 2), P3, float(rng.uniform(5.0, 30.0)))
+    _check_tendon_forces(student, rng.uniform(0.3, 0.6, 2), P3, 5.0)
+
+
+# ---------------------------------------------------------------------------------------------
+# D. is the singular-perturbation assumption valid?
+# ---------------------------------------------------------------------------------------------
+
+def _check_sp(student, ctrl, tolerance):
+    fg = ctrl.finger
+    A = tf.closed_loop_matrix(ctrl)
+    M, Dq = float(fg.link_inertia[0, 0]), float(fg.link_viscous[0])
+    inputs = {"A_closed": f"6x6 matrix (pretension {ctrl.pretension:.1f} N)", "M": M, "Kp_imp": ctrl.Kp_imp,
+              "Kd_imp": ctrl.Kd_imp, "D_q": Dq, "tolerance": tolerance}
+    got = student.call("singular_perturbation_holds", A, M, ctrl.Kp_imp, ctrl.Kd_imp, Dq, tolerance)
+    if not (isinstance(got, (tuple, list)) and len(got) == 2):
+        fail("expected a pair (holds, error)", what="singular-perturbation verdict", inputs=inputs,
+             function="singular_perturbation_holds")
+    holds, error = got
+    expected = tf.slow_pole_error(ctrl, A=A)
+    expect_close(error, expected, rtol=1e-6, atol=1e-12,
+                 what="slow-pole error: for each reduced-model pole p, the distance to the nearest of the 2 slowest "
+                      "closed-loop poles, divided by |p|; the largest of these",
+                 inputs=inputs, function="singular_perturbation_holds",
+                 hint="The reduced model is M s^2 + (Kd_imp + D_q) s + Kp_imp = 0; 'slowest' means smallest |pole|.")
+    if not isinstance(holds, (bool, np.bool_)):
+        fail(f"expected holds to be True or False, got {type(holds).__name__}", what="singular-perturbation verdict",
+             inputs=inputs, function="singular_perturbation_holds")
+    expect_close(float(bool(holds)), float(expected <= tolerance), what="verdict (1 = holds): error <= tolerance",
+                 inputs=inputs, function="singular_perturbation_holds")
+
+
+@check("singular_perturbation_holds", points=1)
+def test_sp_public(student, rng):
+    ctrl = _controller(rng)
+    _check_sp(student, ctrl, float(tf.slow_pole_error(ctrl) * rng.choice([0.8, 1.25])))
+
+
+@check("singular_perturbation_holds", points=2, hidden=True)
+def test_sp_hidden(student, rng):
+    base = _controller(rng)
+    # the same gains at a soft and a stiff pretension, with a tolerance between their errors
+    soft, stiff = (tf.FingerController(base.finger, base.Kp, base.Kd, base.Kp_imp, base.Kd_imp, pretension=p)
+                   for p in (8.0, 55.0))
+    tol = 0.5 * (tf.slow_pole_error(soft) + tf.slow_pole_error(stiff))
+    _check_sp(student, soft, tol)
+    _check_sp(student, stiff, tol)
+
+
+# ---------------------------------------------------------------------------------------------
+# E. the cascaded condition (Schur complement)
+# ---------------------------------------------------------------------------------------------
+
+def _check_cascade(student, Kd, P, G):
+    inputs = {"Kd_imp": Kd, "P": P, "G": G}
+    got = student.call("cascade_condition", Kd, P, G)
+    if not (isinstance(got, (tuple, list)) and len(got) == 2):
+        fail("expected a pair (holds, margin)", what="cascade condition", inputs=inputs, function="cascade_condition")
+    holds, margin = got
+    ok, margins = tf.schur_condition(Kd, P, G)
+    expect_close(margin, margins["schur"], rtol=1e-6, atol=1e-12,
+                 what="margin: smallest eigenvalue of the Schur complement Kd_imp - P^T G^-1 P / 4",
+                 inputs=inputs, function="cascade_condition",
+                 hint="W = [[Kd_imp, P^T/2], [P/2, G]]; eliminate the G block.")
+    if not isinstance(holds, (bool, np.bool_)):
+        fail(f"expected holds to be True or False, got {type(holds).__name__}", what="cascade condition",
+             inputs=inputs, function="cascade_condition")
+    expect_close(float(bool(holds)), float(ok), what="verdict (1 = W is positive definite)", inputs=inputs,
+                 function="cascade_condition")
+
+
+def _scaled_to_boundary(Kd, P, G, factor):
+    """Scale G so the Schur margin sits on a chosen side of zero (factor > 1: holds)."""
+    c = tf.cascade_G(Kd, P, factor=1.0)[0, 0]
+    lam = np.linalg.eigvalsh(G).min()
+    return G * (factor * c / lam)
+
+
+@check("cascade_condition", points=1)
+def test_cascade_public(student, rng):
+    Kd, P, G = _cascade_inputs(rng, 1, 2)
+    _check_cascade(student, Kd, P, G)
+    _check_cascade(student, Kd, P, _scaled_to_boundary(Kd, P, np.eye(2), 0.8))
+
+
+@check("cascade_condition", points=2, hidden=True)
+def test_cascade_hidden(student, rng):
+    for n, m in ((1, 2), (2, 3), (2, 3)):
+        Kd, P, G = _cascade_inputs(rng, n, m)
+        _check_cascade(student, Kd, P, G)
+    Kd, P, G = _cascade_inputs(rng, 2, 3)
+    _check_cascade(student, Kd, P, _scaled_to_boundary(Kd, P, np.eye(3), 1.3))
+    _check_cascade(student, Kd, P, _scaled_to_boundary(Kd, P, np.eye(3), 0.7))
+
+
+# ---------------------------------------------------------------------------------------------
+# F. a G that satisfies it
+# ---------------------------------------------------------------------------------------------
+
+def _check_G(student, Kd, P):
+    inputs = {"Kd_imp": Kd, "P": P}
+    got = student.call("cascade_G", Kd, P)
+    G = np.asarray(got, dtype=float) if got is not None else None
+    m = P.shape[0]
+    if G is None or G.shape != (m, m):
+        fail(f"expected an {m} x {m} matrix (one row and column per tendon)", what="G", inputs=inputs,
+             function="cascade_G")
+    expect_true(bool(np.allclose(G, G.T, rtol=1e-9, atol=1e-12)), "G must be symmetric", what="G", inputs=inputs,
+                function="cascade_G")
+    eg = np.linalg.eigvalsh((G + G.T) / 2)
+    expect_true(bool(eg.min() > 0), "G must be positive definite (all eigenvalues > 0)", what="G", inputs=inputs,
+                function="cascade_G")
+    ok, margins = tf.schur_condition(Kd, P, G)
+    scale = np.linalg.eigvalsh(Kd).min()
+    expect_true(bool(ok and margins["schur"] > 1e-6 * scale),
+                "with your G the Schur complement Kd_imp - P^T G^-1 P / 4 must be positive definite, with a margin "
+                "(not just on the boundary)", what="G", inputs=inputs, function="cascade_G")
+
+
+@check("cascade_G", points=1)
+def test_G_public(student, rng):
+    Kd, P, _ = _cascade_inputs(rng, 1, 2)
+    _check_G(student, Kd * 1e-3, P)   # a small damping needs a large G
+
+
+@check("cascade_G", points=2, hidden=True)
+def test_G_hidden(student, rng):
+    for n, m in ((2, 3), (2, 4), (1, 2)):
+        Kd, P, _ = _cascade_inputs(rng, n, m)
+        # an elongated Kd: its smallest and largest eigenvalues differ a lot
+        w, V = np.linalg.eigh(Kd)
+        Kd = V @ np.diag(w * np.geomspace(1e-3, 1.0, n)) @ V.T
+        _check_G(student, Kd, P * rng.uniform(2.0, 5.0))

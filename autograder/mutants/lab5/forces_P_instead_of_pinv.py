@@ -1,0 +1,15 @@
+"""Mutant: P tau is used where the pseudo-inverse of P^T is needed."""
+MUTATES = "tendon_forces"
+import numpy as np
+import scipy.linalg
+
+
+def tendon_forces(tau, P, pretension):
+    P = np.atleast_2d(np.asarray(P, dtype=float))
+    tau = np.atleast_1d(np.asarray(tau, dtype=float))
+    f_p = P @ tau
+    h = scipy.linalg.null_space(P.T)[:, 0]
+    h = h * np.sign(h.sum())
+    h = h / h.min()
+    alpha = max(float(pretension), float(np.max(-f_p / h)))
+    return f_p + alpha * h
