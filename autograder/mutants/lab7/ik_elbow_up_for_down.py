@@ -1,0 +1,14 @@
+"""Mutant: elbow-up returned when elbow-down is asked for (and the other way round)."""
+MUTATES = "arm_inverse_kinematics"
+
+import math
+
+
+def arm_inverse_kinematics(x, y, elbow):
+    l1 = l2 = 0.5
+    c2 = (x * x + y * y - l1 ** 2 - l2 ** 2) / (2 * l1 * l2)
+    q2 = math.acos(min(1.0, max(-1.0, c2)))
+    if elbow == "down":
+        q2 = -q2
+    q1 = math.atan2(y, x) - math.atan2(l2 * math.sin(q2), l1 + l2 * math.cos(q2))
+    return (q1, q2)

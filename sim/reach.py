@@ -1,0 +1,158 @@
+"""Roger's look-then-reach behaviour, assembled from pluggable pieces (the lab swaps in the student's).
+
+Phase ``"look"``: each eye is driven by PD toward ``eye angle + angular error of the ball in
+its image``. When both errors and eye rates have stayed small for a few control periods,
+the ball is triangulated from the two eye angles, an arm is chosen, its joint angles come
+from inverse kinematics, and phase ``"reach"`` drives that arm there by PD (the other arm
+holds its pose, the eyes hold theirs). Phase ``"touch"`` starts at the first contact.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from course.models import roger as R
+from course.models.two_link_arm import inverse_kinematics
+
+__all__ = ["pd_torque", "LookAndReach", "REFERENCE_PIECES"]
+
+
+def pd_torque(kp, kd, theta_ref, theta, theta_dot):
+    """The PD law ``tau = kp (theta_ref - theta) - kd theta_dot``, element by element.
+
+    Parameters
+    ----------
+    kp, kd, theta_ref, theta, theta_dot : float or array_like
+        Gains (N m/rad, N m s/rad), reference (rad), angle (rad) and rate (rad/s).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Torque in N m.
+
+    Examples
+    --------
+    >>> pd_torque(2.0, 0.5, 1.0, 0.25, 1.0)
+    1.0
+    """
+    return (np.asarray(kp, float) * (np.asarray(theta_ref, float) - np.asarray(theta, float))
+            - np.asarray(kd, float) * np.asarray(theta_dot, float)) if np.ndim(theta) else \
+        kp * (theta_ref - theta) - kd * theta_dot
+
+
+def _arm_ik(x, y, elbow):
+    return inverse_kinematics(R.ARM, x, y, elbow)
+
+
+#: The course's own pieces (what the lab's graded functions must agree with).
+REFERENCE_PIECES = {
+    "pd_torque": pd_torque,
+    "eye_angle_error": R.image_angle_error,
+    "triangulate": R.triangulate,
+    "choose_arm": R.choose_arm,
+    "arm_inverse_kinematics": _arm_ik,
+}
+
+#: Gains that work on Roger at a 5 ms control period: eyes (N m/rad, N m s/rad) and arm joints.
+DEFAULT_GAINS = {"eye": (0.08, 0.004), "arm": (40.0, 4.0)}
+
+
+class LookAndReach:
+    """Controller for :class:`sim.roger.RogerScene`: foveate on the ball, then reach for it.
+
+    Parameters
+    ----------
+    pieces : dict of str to callable, optional
+        Replacements for entries of :data:`REFERENCE_PIECES` (same names and signatures):
+        ``pd_torque(kp, kd, ref, q, qd)`` on 6-vectors, ``eye_angle_error(image)`` (rad or None),
+        ``triangulate(gamma_left, gamma_right)``, ``choose_arm(x, y)`` and
+        ``arm_inverse_kinematics(x, y, elbow)`` in the shoulder frame.
+    gains : dict, optional
+        ``{"eye": (kp, kd), "arm": (kp, kd)}``.
+    reach : bool, optional
+        False: only look (the eyes keep foveating, the arms hold).
+    settle_angle, settle_rate : float, optional
+        The eyes count as settled when both image errors are below ``settle_angle`` (rad)
+        and both eye rates below ``settle_rate`` (rad/s) ...
+    settle_periods : int, optional
+        ... for this many control periods in a row.
+
+    Attributes
+    ----------
+    phase : str
+        ``"look"``, ``"reach"`` or ``"touch"``.
+    estimate : tuple of float or None
+        Triangulated ball position, m.
+    arm : str or None
+        The arm chosen.
+    reach_time, contact_time : float or None
+        When the reach started and when the chosen hand first touched, s.
+    reference : list of float
+        Current setpoints (the recorder stores them).
+
+    Examples
+    --------
+    >>> from sim import run
+    >>> from sim.roger import RogerScene
+    >>> ctrl = LookAndReach()
+    >>> rec = run(RogerScene(ball=(0.8, 0.5)), ctrl, 1.5, control_period=5)
+    >>> ctrl.arm, ctrl.phase, [round(c, 2) for c in ctrl.estimate]
+    ('left', 'touch', [0.8, 0.5])
+    """
+
+    def __init__(self, pieces=None, gains=None, reach=True, settle_angle=0.01, settle_rate=0.2,
+                 settle_periods=10):
+        self.pieces = {**REFERENCE_PIECES, **(pieces or {})}
+        gains = gains or DEFAULT_GAINS
+        (ke, de), (ka, da) = gains["eye"], gains["arm"]
+        self.kp = np.array([ke, ke, ka, ka, ka, ka], dtype=float)
+        self.kd = np.array([de, de, da, da, da, da], dtype=float)
+        self.reach = reach
+        self.settle_angle, self.settle_rate, self.settle_periods = settle_angle, settle_rate, settle_periods
+        self.reference = list(R.HOME)
+        self.forget()
+
+    def forget(self):
+        """Start over from the look phase (after the ball moved); the setpoints stay."""
+        self.phase, self.estimate, self.arm = "look", None, None
+        self.reach_time = self.contact_time = None
+        self._settled = 0
+
+    def __call__(self, t, s):
+        p = self.pieces
+        q, qd = s.q, s.qd
+        if self.phase == "look":
+            errors = [p["eye_angle_error"](image) for image in s.images]
+            for k in (0, 1):
+                if errors[k] is not None:
+                    self.reference[k] = max(-R.EYE_LIMIT, min(R.EYE_LIMIT, q[k] + float(errors[k])))
+            calm = (all(e is not None and abs(float(e)) < self.settle_angle for e in errors)
+                    and abs(qd[0]) < self.settle_rate and abs(qd[1]) < self.settle_rate)
+            self._settled = self._settled + 1 if calm else 0
+            if self.reach and self._settled >= self.settle_periods:
+                self._start_reach(t, q)
+        elif self.phase == "reach" and s.contact[0 if self.arm == "left" else 1]:
+            self.phase, self.contact_time = "touch", t
+        # arm errors wrapped to [-pi, pi): hand the PD law a reference near the current angle
+        ref = list(self.reference)
+        for j in range(2, 6):
+            ref[j] = q[j] + (ref[j] - q[j] + math.pi) % (2 * math.pi) - math.pi
+        tau = p["pd_torque"](self.kp, self.kd, np.array(ref), np.array(q), np.array(qd))
+        return [float(v) for v in np.asarray(tau, dtype=float).ravel()]
+
+    def _start_reach(self, t, q):
+        p = self.pieces
+        x, y = (float(v) for v in p["triangulate"](q[0], q[1]))
+        arm = p["choose_arm"](x, y)
+        if arm not in ("left", "right"):
+            raise ValueError(f"choose_arm must return 'left' or 'right', got {arm!r}")
+        sx, sy = R.shoulder_position(arm)
+        try:
+            angles = p["arm_inverse_kinematics"](x - sx, y - sy, R.REACH_ELBOW[arm])
+        except ValueError:          # out of reach: keep looking
+            self._settled = 0
+            return
+        i = 2 if arm == "left" else 4
+        self.reference[i:i + 2] = [float(a) for a in angles]
+        self.estimate, self.arm, self.phase, self.reach_time = (x, y), arm, "reach", t
