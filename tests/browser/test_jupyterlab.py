@@ -442,32 +442,80 @@ return {found: cands.length, colours: seen.size, tag: src.tagName, width: w, hei
 """
 
 
-def _viewer_cells(nb):
-    return [i for i, c in enumerate(nb.cells) if c.cell_type == "code" and re.search(r"[Vv]iewer", c.source)]
+def paste_solutions(page, released, solution):
+    """Paste the student version of every solution cell into the released lab's matching cell (by grade id)."""
+    released_ids = {c.metadata.get("nbgrader", {}).get("grade_id"): i for i, c in enumerate(released.cells)}
+    pasted = []
+    for cell in solution.cells:
+        grade_id = cell.metadata.get("nbgrader", {}).get("grade_id")
+        if cell.cell_type == "code" and "### BEGIN SOLUTION" in cell.source and grade_id in released_ids:
+            page.replace_cell_source(released_ids[grade_id], _student_version(cell.source))
+            pasted.append(grade_id)
+    return pasted
+
+
+def viewer_cells(nb):
+    """Code cells that start the viewer (they construct it or say so)."""
+    return [i for i, c in enumerate(nb.cells)
+            if c.cell_type == "code" and re.search(r"BallPlacer|[Vv]iewer|show_run", c.source)]
+
+
+def drive_viewer(page, cells, timeout=180):
+    """Find the viewer's widget, press its button (place and run) and wait until it draws; returns (cell, ink)."""
+    from selenium.webdriver.common.by import By
+
+    def controls():
+        for i in cells:
+            buttons = [b for b in page.cell_element(i).find_elements(By.CSS_SELECTOR, ".jupyter-widgets button")
+                       if b.is_displayed() and b.text.strip()]
+            if buttons:
+                return i, buttons[0]
+        return None
+
+    index, button = wait_for(controls, 30, "the viewer's widget (sliders and a button) to render")
+    page._js("arguments[0].scrollIntoView({block: 'start'});", page.cell_element(index))
+    button.click()
+
+    def drawing():
+        ink = page._js(_INK_JS, page.cell_element(index))
+        return ink if ink["found"] and ink["colours"] >= 3 else None
+
+    ink = wait_for(drawing, timeout, "the viewer to draw after 'place and run' (an image or canvas)", interval=0.5)
+    # The drawing is an animation player: jump to its last frame and see that the picture moved.
+    frame_src = "const i = arguments[0].querySelector('img[id^=\"_anim_img\"]'); return i ? i.src : null;"
+    first = page._js(frame_src, page.cell_element(index))
+    last = [b for b in page.cell_element(index).find_elements(By.CSS_SELECTOR, 'button[title="Last frame"]')
+            if b.is_displayed()]
+    ink["animated"] = None
+    if first and last:
+        last[0].click()
+        wait_for(lambda: page._js(frame_src, page.cell_element(index)) != first, 10,
+                 "the viewer's animation to show another frame after 'Last frame'")
+        ink["animated"] = True
+    return index, ink
 
 
 @pytest.mark.skipif(ROGER_LAB not in LABS, reason=f"{ROGER_LAB} is not released yet")
 def test_roger_viewer_draws(browser, lab_server):
+    """Complete lab 7 through the editor, run it, press the viewer's button and watch Roger reach."""
     released = nbformat.read(REPO / ROGER_LAB, as_version=4)
-    viewer_cells = _viewer_cells(released)
-    assert viewer_cells, f"{ROGER_LAB} has no code cell that mentions the viewer"
+    solution = nbformat.read(REPO / "solutions" / "lab7" / "lab7.ipynb", as_version=4)
+    cells = viewer_cells(released)
+    assert cells, f"{ROGER_LAB} has no code cell that starts the viewer"
     with opened(browser, lab_server, ROGER_LAB) as page:
+        pasted = paste_solutions(page, released, solution)
+        assert pasted, f"no solution cell of solutions/lab7 matches a cell of {ROGER_LAB}"
         run = page.wait_rendered(page.run_all_from_menu())
         assert_ran_cleanly(run)
-
-        def drawing():
-            for i in viewer_cells:
-                ink = page._js(_INK_JS, page.cell_element(i))
-                if ink["found"] and ink["colours"] >= 3:
-                    return i, ink
-            return None
-
-        index, ink = wait_for(drawing, 30, f"the Roger viewer in {ROGER_LAB} to draw a canvas or image")
-        page._js("arguments[0].scrollIntoView({block: 'center'});", page.cell_element(index))
-        # It keeps drawing: sample again and note whether the picture changed (an animation) for the report.
-        later = wait_for(lambda: page._js(_INK_JS, page.cell_element(index)), 10, "a second look at the viewer")
+        for i in _check_cells(released):  # every function written: every public check passes
+            rows = parse_check_table(run.cells[i]["output_text"])
+            assert rows and all(r[3] == "passed" for r in rows), run.cells[i]["output_text"]
+        index, ink = drive_viewer(page, cells)
+        time.sleep(1.0)  # let the player and the error plot settle for the picture
+        page._js("arguments[0].scrollIntoView({block: 'start'});", page.cell_element(index))
         ARTIFACTS.mkdir(parents=True, exist_ok=True)
         page.driver.save_screenshot(str(ARTIFACTS / "roger_viewer.png"))
-    print(f"Roger viewer: cell {index}, {ink['tag']} {ink['width']}x{ink['height']}, {ink['colours']} colours, "
-          f"changed between samples: {ink['digest'] != later['digest']}")
+    print(f"Roger viewer: cell {index} drew a {ink['tag']} of {ink['width']}x{ink['height']} px with "
+          f"{ink['colours']} colours on a 60x60 grid (animation frames differ: {ink['animated']}); "
+          f"pasted {len(pasted)} solution cells")
     assert (ARTIFACTS / "roger_viewer.png").stat().st_size > 10_000
