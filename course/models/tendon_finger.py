@@ -88,6 +88,7 @@ __all__ = [
     "cascade_lyapunov",
     "simulate",
     "frequency_response",
+    "sine_gain",
     "sampled_spectral_radius",
     "fastest_stable_force_loop",
 ]
@@ -281,16 +282,13 @@ class TendonFinger:
         return theta_dd, np.linalg.solve(self.link_inertia, rhs)
 
 
-def default_finger(pretension=None):
+def default_finger():
     """The kit's one-joint, two-tendon finger (values and sources in :data:`PARAMETERS`).
 
     The tendon law's ``k0`` is derived so that, at the nominal pretension of 20 N, the joint
     stiffness ``2 r^2 phi'`` equals Table 12.1's ``k = 0.605`` Nm/rad.
 
-    Parameters
-    ----------
-    pretension : None
-        Unused; the pretension is a controller setting (:class:`FingerController`).
+    The pretension is a controller setting (:class:`FingerController`), not part of the finger.
 
     Returns
     -------
@@ -1157,6 +1155,35 @@ def frequency_response(ctrl, omega, delay=0.0):
         x = np.linalg.solve(1j * w * np.eye(N) - Aw, lag * b_ref)
         out.append(x[m])
     return np.array(out)
+
+
+def sine_gain(ctrl, omega, amplitude=0.01, periods=8, **simulate_options):
+    """Gain ``|q| / |q_des|`` of the nonlinear finger for a sinusoidal joint target, measured by simulation.
+
+    The target ``amplitude sin(omega t)`` is simulated with :func:`simulate` for ``periods`` periods;
+    a sine, a cosine and an offset are fitted (least squares) to the joint motion of the second half.
+
+    Parameters
+    ----------
+    ctrl : FingerController
+    omega : float
+        rad/s.
+    amplitude : float
+        rad; small, so the loop stays near its linearisation.
+    periods : int
+    **simulate_options
+        Passed to :func:`simulate` (``sample_time``, ``delay_samples``...).
+
+    Returns
+    -------
+    float
+    """
+    T = periods * 2 * np.pi / omega
+    out = simulate(ctrl, T, lambda t: np.array([amplitude * np.sin(omega * t)] * ctrl.finger.n), **simulate_options)
+    keep = out.t > T / 2
+    basis = np.column_stack([np.sin(omega * out.t[keep]), np.cos(omega * out.t[keep]), np.ones(keep.sum())])
+    c = np.linalg.lstsq(basis, out.q[keep, 0], rcond=None)[0]
+    return float(np.hypot(c[0], c[1]) / amplitude)
 
 
 def _plant_and_feedback(ctrl):

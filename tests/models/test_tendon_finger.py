@@ -337,12 +337,8 @@ def test_sampled_delayed_loop_tracks_continuous_loop(finger):
 def test_frequency_response_is_one_at_dc_and_matches_a_simulated_sine(finger):
     ctrl = _ctrl(finger)
     assert abs(tf.frequency_response(ctrl, [1e-6])[0]) == pytest.approx(1.0, rel=1e-4)
-    w, amp = 60.0, 0.01
-    out = tf.simulate(ctrl, 0.6, lambda t: np.array([amp * np.sin(w * t)]), sample_time=None)
-    keep = out.t > 0.3  # after the transient
-    basis = np.column_stack([np.sin(w * out.t[keep]), np.cos(w * out.t[keep])])
-    coef = np.linalg.lstsq(basis, out.q[keep, 0], rcond=None)[0]
-    gain_sim = np.hypot(*coef) / amp
+    w = 60.0
+    gain_sim = tf.sine_gain(ctrl, w, periods=6, sample_time=None)
     assert gain_sim == pytest.approx(abs(tf.frequency_response(ctrl, [w])[0]), rel=2e-2)
 
 
