@@ -8,7 +8,7 @@ from pymunk._chipmunk import lib as _cp
 
 from course.models import roger as R
 
-from .scene import Scene, Sensors, body_accessors
+from .scene import Scene, Sensors
 from .two_link_arm import add_two_link_arm, MIN_MOMENT
 from dataclasses import replace
 
@@ -35,6 +35,12 @@ class RogerSensors(Sensors):
     """
 
     __slots__ = ()
+
+    def __init__(self, t, q, qd, contact, contact_force, ball):
+        # written out (no **kwargs): one of these is made every control period
+        self.t, self.q, self.qd = t, q, qd
+        d = self.__dict__
+        d["contact"], d["contact_force"], d["_ball"] = contact, contact_force, ball
 
     @property
     def images(self):
@@ -138,15 +144,31 @@ class RogerScene(Scene):
         return callback
 
     def _push(self, k):
+        forces = self.contact_force
+
         def callback(arbiter, space, data):
-            self.contact_force[k] = arbiter.total_impulse.length / self._h
+            forces[k] = arbiter.total_impulse.length / self._h
         return callback
 
     _h = R.DT
 
     def step(self, dt):
-        self._h = dt / self.substeps
-        super().step(dt)
+        n = self.substeps
+        self._h = h = dt / n
+        if self._direct_step is None:
+            # the first step goes through pymunk (it checks the bodies it has not seen yet)
+            for _ in range(n):
+                self.space.step(h)
+            self._direct_step = _cp.cpSpaceStep
+        else:
+            # Roger's collision callbacks never add or remove objects, so Chipmunk can be
+            # stepped directly, without pymunk's bookkeeping around it.
+            ptr, direct = self.space._space, self._direct_step
+            for _ in range(n):
+                direct(ptr, h)
+        self.time += dt
+
+    _direct_step = None
 
     def place_ball(self, x, y):
         """Put the ball at ``(x, y)`` (m, inside the world and clear of Roger's body)."""
@@ -165,7 +187,7 @@ class RogerScene(Scene):
 
     def _bind(self):
         # Closures over Chipmunk accessors: the hot path of every run.
-        _, _, set_torques = body_accessors(self.eyes + self.links)
+        set_t = _cp.cpBodySetTorque
         clip = R.motor_torque_limits
         limits = self.limits
 
@@ -186,7 +208,12 @@ class RogerScene(Scene):
                 if qd is None:
                     qd = read()[1]
                 tau = clip(torques, qd)
-            set_torques((tau[0], tau[1], tau[2] - tau[3], tau[3], tau[4] - tau[5], tau[5]))
+            set_t(p1, tau[0])
+            set_t(p2, tau[1])
+            set_t(pa, tau[2] - tau[3])            # the elbow motor reacts on the upper arm
+            set_t(pb, tau[3])
+            set_t(pc, tau[4] - tau[5])
+            set_t(pd, tau[5])
             return tau
 
         self.read, self.actuate = read, actuate
@@ -201,8 +228,8 @@ class RogerScene(Scene):
 
     def sense(self, t):
         q, qd = self.read()
-        return RogerSensors(t, q, qd, contact=(self.contact[0], self.contact[1]),
-                            contact_force=(self.contact_force[0], self.contact_force[1]), _ball=self.ball)
+        c, f = self.contact, self.contact_force
+        return RogerSensors(t, q, qd, (c[0], c[1]), (f[0], f[1]), self.ball)
 
     def probe(self):
         return (self.contact_force[0], self.contact_force[1])

@@ -144,13 +144,18 @@ def motor_torque_limits(torques, speeds, stall_torque=STALL_TORQUE, no_load_spee
     [0.1, -2.7]
     """
     out = []
+    append = out.append
     for tau, omega, stall, free in zip(torques, speeds, stall_torque, no_load_speed):
         limit = stall
-        if tau * omega > 0.0:
-            limit = stall * (1.0 - abs(omega) / free)
+        if tau * omega > 0.0:                  # driving along the motion: the line applies
+            limit = stall - stall * abs(omega) / free
             if limit < 0.0:
                 limit = 0.0
-        out.append(tau if -limit <= tau <= limit else (limit if tau > 0.0 else -limit))
+        if tau > limit:
+            tau = limit
+        elif tau < -limit:
+            tau = -limit
+        append(tau)
     return out
 
 
