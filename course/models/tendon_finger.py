@@ -772,6 +772,14 @@ def slow_pole_error(ctrl, A=None):
     Returns
     -------
     float
+
+    Examples
+    --------
+    >>> fg = default_finger()
+    >>> Kp, Kd = force_gains_for_bandwidth(fg, 1000.0)
+    >>> soft, stiff = (FingerController(fg, Kp, Kd, 4e-3, 2.4e-5, pretension=p) for p in (13.0, 42.0))
+    >>> bool(slow_pole_error(soft) < slow_pole_error(stiff))
+    True
     """
     n = ctrl.finger.n
     full = np.linalg.eigvals(closed_loop_matrix(ctrl) if A is None else np.asarray(A, float))
@@ -795,6 +803,14 @@ def singular_perturbation_holds(ctrl, min_ratio=5.0, max_error=0.2):
     -------
     (bool, dict)
         The verdict and ``{"ratio": ..., "error": ...}``.
+
+    Examples
+    --------
+    >>> fg = default_finger()
+    >>> Kp, Kd = force_gains_for_bandwidth(fg, 1000.0)
+    >>> ok, info = singular_perturbation_holds(FingerController(fg, Kp, Kd, 4e-3, 2.4e-5))
+    >>> ok, round(info["ratio"], 6)
+    (False, 10.0)
     """
     ratio, error = time_scale_ratio(ctrl), slow_pole_error(ctrl)
     return bool(ratio >= min_ratio and error <= max_error), {"ratio": ratio, "error": error}
@@ -878,6 +894,11 @@ def cascade_W(Kd_imp, P, G):
     Returns
     -------
     numpy.ndarray, shape (n+m, n+m)
+
+    Examples
+    --------
+    >>> cascade_W(1.0, [[1.0], [-1.0]], 2.0).tolist()
+    [[1.0, 0.5, -0.5], [0.5, 2.0, 0.0], [-0.5, 0.0, 2.0]]
     """
     P = np.atleast_2d(np.asarray(P, float))
     m, n = P.shape
@@ -885,7 +906,13 @@ def cascade_W(Kd_imp, P, G):
 
 
 def printed_W(Kd_imp, P, G):
-    """``W`` exactly as eq. 11.21 prints it, with ``-G`` in the lower block (kept for the errata)."""
+    """``W`` exactly as eq. 11.21 prints it, with ``-G`` in the lower block (kept for the errata).
+
+    Examples
+    --------
+    >>> bool(np.linalg.eigvalsh(printed_W(1.0, [[1.0], [-1.0]], 2.0)).min() < 0)   # never positive definite
+    True
+    """
     P = np.atleast_2d(np.asarray(P, float))
     m, n = P.shape
     return np.block([[_diag(Kd_imp, n, "Kd_imp"), P.T / 2], [P / 2, -_diag(G, m, "G")]])
@@ -969,6 +996,12 @@ def cascade_system(M, Kp_imp, Kd_imp, P, Bf, Kp_f, Kd_f):
     -------
     numpy.ndarray
         State matrix, shape (2n+2m, 2n+2m).
+
+    Examples
+    --------
+    >>> A = cascade_system(4e-7, 4e-3, 2.4e-5, [[0.005], [-0.005]], 1.0, 1e6, 1400.0)
+    >>> A.shape, bool(np.linalg.eigvals(A).real.max() < 0)
+    ((6, 6), True)
     """
     P = np.atleast_2d(np.asarray(P, float))
     m, n = P.shape
@@ -1002,6 +1035,12 @@ def cascade_lyapunov(M, Kp_imp, Kd_imp, P, Bf, Kp_f, Kd_f, G=None, Q_rate=None):
     types.SimpleNamespace
         ``V`` (callable on the state ``z``), ``X`` (the matrix of ``V = z^T X z``), ``S``, ``G``,
         ``W_full`` and ``holds`` (the Schur verdict).
+
+    Examples
+    --------
+    >>> lyap = cascade_lyapunov(4e-7, 4e-3, 2.4e-5, [[0.005], [-0.005]], 1.0, 1e6, 1400.0)
+    >>> lyap.holds, bool(np.linalg.eigvalsh(lyap.W_full).min() > 0)
+    (True, True)
     """
     P = np.atleast_2d(np.asarray(P, float))
     m, n = P.shape
@@ -1134,6 +1173,13 @@ def frequency_response(ctrl, omega, delay=0.0):
     -------
     numpy.ndarray (complex)
         ``Q(j omega) / Q_des(j omega)`` for a single joint (first joint otherwise).
+
+    Examples
+    --------
+    >>> fg = default_finger()
+    >>> Kp, Kd = force_gains_for_bandwidth(fg, 1000.0)
+    >>> round(float(abs(frequency_response(FingerController(fg, Kp, Kd, 4e-3, 2.4e-5), [1e-6])[0])), 6)
+    1.0
     """
     fg = ctrl.finger
     m, n = fg.m, fg.n
@@ -1177,6 +1223,13 @@ def sine_gain(ctrl, omega, amplitude=0.01, periods=8, **simulate_options):
     Returns
     -------
     float
+
+    Examples
+    --------
+    >>> fg = default_finger()
+    >>> Kp, Kd = force_gains_for_bandwidth(fg, 1000.0)
+    >>> bool(sine_gain(FingerController(fg, Kp, Kd, 4e-3, 2.4e-5), 300.0, periods=6) < 0.5)   # far above resonance
+    True
     """
     T = periods * 2 * np.pi / omega
     out = simulate(ctrl, T, lambda t: np.array([amplitude * np.sin(omega * t)] * ctrl.finger.n), **simulate_options)
