@@ -1,0 +1,12 @@
+"""Mutant: settling time is the first time the response enters the 2 % band, not the last time it leaves."""
+MUTATES = "step_metrics"
+import numpy as np
+
+
+def step_metrics(t, y):
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    final = y[-1]
+    rise = t[np.flatnonzero(y >= 0.9 * final)[0]] - t[np.flatnonzero(y >= 0.1 * final)[0]]
+    overshoot = max(0.0, 100 * (y.max() - final) / final)
+    settling = t[np.flatnonzero(np.abs(y - final) <= 0.02 * final)[0]]
+    return {"rise_time": float(rise), "overshoot": float(overshoot), "settling_time": float(settling)}
