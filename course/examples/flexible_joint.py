@@ -255,6 +255,24 @@ def worked_examples():
               f"{float(np.prod(PRINTED_POLES_12_17).real):.4g} is close to omega1^2 omega2^2 for omega2 = 10 rad/s "
               f"({(100.0 * 10.0) ** 2:.4g}), not for Table 12.1's 30 rad/s ({(100.0 * 30.0) ** 2:.4g}).")))
 
+    # -- Fig. 12.4: the closed loop over the stiffness range --------------------------------
+    k_sweep = np.linspace(*STIFFNESS_RANGE, 145)
+    stable = joint.root_locus(K, "k", k_sweep).real.max(axis=1) < 0
+    k_fine = np.linspace(0.600, 0.610, 2001)
+    fine_stable = k_fine[joint.root_locus(K, "k", k_fine).real.max(axis=1) < 0]
+    out.append(WorkedExample(
+        key="flexible_joint.stiffness_sweep_fig_12_4",
+        title="Pole-placement loop over the stiffness range K = [0.43, 1.15] Nm/rad",
+        source=f"{SOURCE}, Fig. 12.4 and the text before it",
+        printed="(paraphrased) the poles are sensitive to the stiffness, but these gains do not make the system unstable",
+        computed=(f"stable at {int(stable.sum())} of {stable.size} sampled stiffnesses; stable only for k in "
+                  f"[{fine_stable.min():.5f}, {fine_stable.max():.5f}] Nm/rad"),
+        agrees=bool(stable.all()),
+        note=("With the gains that follow from Table 12.1 the loop is unstable almost everywhere in the range: "
+              f"only k between {fine_stable.min():.5f} and {fine_stable.max():.5f} Nm/rad keeps every pole in the "
+              "left half-plane. The claim also contradicts the thesis's own eq. 12.19, where k = 0.600 Nm/rad, "
+              "inside the range, gives an unstable loop.")))
+
     # -- Fig. 12.3: the damping range ------------------------------------------------------
     lo, hi = PRINTED_DQ_RANGE_FIG_12_3
     nominal_inside = lo <= TABLE_12_1["d_q"] <= hi
