@@ -144,9 +144,18 @@ def lab_server(lab_root, headless):
 
 @pytest.fixture(scope="module")
 def browser(tmp_path_factory, lab_server):
+    import psutil
+
     driver = start_chromium(tmp_path_factory.mktemp("chromium-profile"))
+    service = psutil.Process(driver.service.process.pid)
     yield driver
+    procs = [service] + service.children(recursive=True)  # chromedriver, chromium and its helpers
     driver.quit()
+    _, alive = psutil.wait_procs(procs, timeout=10)
+    for p in alive:
+        with contextlib.suppress(psutil.Error):
+            p.kill()
+    assert not alive, f"browser processes outlived driver.quit() and had to be killed: {[p.pid for p in alive]}"
 
 
 @contextlib.contextmanager
@@ -238,14 +247,22 @@ def test_chromium_and_chromedriver_are_installed():
     assert problem is None, problem
 
 
-def test_harness_sees_figure_slider_and_text(browser, lab_server):
-    run = run_notebook(browser, lab_server, "fixtures/good.ipynb")
-    assert_ran_cleanly(run)
-    cells = run.cells
-    assert cells[1]["dom_images"] == 1, f"the figure cell rendered {cells[1]['dom_images']} images"
-    assert cells[2]["dom_widgets"] == 1 and cells[2]["dom_sliders"] >= 1, cells[2]
-    assert "gain = 1.00" in cells[2]["output_text"], cells[2]["output_text"]
-    assert "double is not written yet" in cells[4]["output_text"]
+def test_harness_sees_figure_slider_text_and_edits(browser, lab_server):
+    body = "def double(x):\n    # pasted, so the indentation must survive as is\n    if x:\n        return 2 * x\n    return 0"
+    with opened(browser, lab_server, "fixtures/good.ipynb") as page:
+        run = page.wait_rendered(page.run_all_from_menu())
+        assert_ran_cleanly(run)
+        cells = run.cells
+        assert cells[1]["dom_images"] == 1, f"the figure cell rendered {cells[1]['dom_images']} images"
+        assert cells[2]["dom_widgets"] == 1 and cells[2]["dom_sliders"] >= 1, cells[2]
+        assert "gain = 1.00" in cells[2]["output_text"], cells[2]["output_text"]
+        assert "double is not written yet" in cells[4]["output_text"]
+        # a student's edit: paste a function over the stub, run it, run the cell that uses it
+        page.replace_cell_source(3, body)
+        assert page.editor_text(3) == body
+        page.run_cell(3)
+        after = page.run_cell(4)
+        assert after["outputs"] and after["outputs"][0]["text"].strip() == "6", after
 
 
 def test_harness_reports_an_error_and_the_cells_it_stopped(browser, lab_server):
@@ -256,17 +273,6 @@ def test_harness_reports_an_error_and_the_cells_it_stopped(browser, lab_server):
     assert [i for i, _ in run.not_executed()] == [2]  # Run All stops at the failing cell
     with pytest.raises(AssertionError, match="fixture failure on purpose"):
         assert_ran_cleanly(run)
-
-
-def test_harness_edits_a_cell_through_the_editor(browser, lab_server):
-    body = "def double(x):\n    # pasted, so the indentation must survive as is\n    if x:\n        return 2 * x\n    return 0"
-    with opened(browser, lab_server, "fixtures/good.ipynb") as page:
-        page.run_all_from_menu()
-        page.replace_cell_source(3, body)
-        assert page.editor_text(3) == body
-        page.run_cell(3)
-        after = page.run_cell(4)
-    assert after["outputs"] and after["outputs"][0]["text"].strip() == "6", after
 
 
 # --------------------------------------------------------------------------------------------------------
