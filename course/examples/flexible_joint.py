@@ -115,7 +115,7 @@ def worked_examples():
 
     # -- eq. 12.5: the exponent of the free response ---------------------------------------
     t = sp.symbols("t", positive=True)
-    ode = lambda f: sp.simplify(f.diff(t, 2) + 3 * f.diff(t) + 2 * f)  # roots gamma = -1, -2
+    ode = lambda f: sp.cancel(f.diff(t, 2) + 3 * f.diff(t) + 2 * f)  # roots gamma = -1, -2
     gammas = sp.solve(sp.Symbol("s") ** 2 + 3 * sp.Symbol("s") + 2)
     plus_solves = all(ode(sp.exp(g * t)) == 0 for g in gammas)
     minus_solves = all(ode(sp.exp(-g * t)) == 0 for g in gammas)
@@ -136,8 +136,8 @@ def worked_examples():
                     (d_q * d_t - m * a3 + k * (m + b) - d_q * a4) / (m * b), (m * d_t - m * a4 + d_q * b) / (m * b)]
     plus = characteristic_polynomial_coefficients(convention="u=+alpha x")
     minus = characteristic_polynomial_coefficients(convention="u=-Kx")
-    same_plus = all(sp.simplify(p - c) == 0 for p, c in zip(printed_1212, plus))
-    same_minus = all(sp.simplify(p - c) == 0 for p, c in zip(printed_1212, minus))
+    same_plus = all(sp.cancel(p - c) == 0 for p, c in zip(printed_1212, plus))
+    same_minus = all(sp.cancel(p - c) == 0 for p, c in zip(printed_1212, minus))
     out.append(WorkedExample(
         key="flexible_joint.char_poly_12_12",
         title="Closed-loop characteristic coefficients of the flexible joint (sympy)",
@@ -159,7 +159,7 @@ def worked_examples():
         title="Coefficient of s in the two-oscillator target polynomial",
         source=f"{SOURCE}, eq. 12.14 (second line)", printed="2 (xi2 w1^2 w2 + xi2 w1 w2^2)",
         computed=f"sympy expansion: {sp.expand(c1)}",
-        agrees=sp.simplify(c1 - printed_c1) == 0,
+        agrees=sp.cancel(c1 - printed_c1) == 0,
         note="The printed coefficient uses xi2 in both terms; expanding the product gives "
              "2 (xi2 w1^2 w2 + xi1 w1 w2^2). With xi1 = xi2 = 0.7 (Table 12.1) the slip changes no number."))
 
@@ -168,13 +168,13 @@ def worked_examples():
     printed_J = (k / (b * m)) * sp.Matrix([[-1, 0, -1, 0], [0, -1, -d_q / k, -1],
                                            [0, 0, -m / k, -d_q / k], [0, 0, 0, -m / k]])
     det = sp.factor(J_plus.det())
-    same_J = sp.simplify(J_plus - printed_J) == sp.zeros(4, 4)
+    same_J = (J_plus - printed_J).applyfunc(sp.cancel) == sp.zeros(4, 4)
     out.append(WorkedExample(
         key="flexible_joint.jacobian_12_16",
         title="Identification matrix J and its determinant",
         source=f"{SOURCE}, eq. 12.16", printed="J as printed; det J = k^2/(m^2 b^4) > 0",
         computed=f"sympy Jacobian equals the printed J: {same_J}; det J = {det}",
-        agrees=bool(same_J and sp.simplify(det - k ** 2 / (m ** 2 * b ** 4)) == 0),
+        agrees=bool(same_J and sp.cancel(det - k ** 2 / (m ** 2 * b ** 4)) == 0),
         note="J and its determinant follow (in the thesis's sign convention; for u = -K x, J changes sign and "
              "the 4 x 4 determinant does not)."))
 

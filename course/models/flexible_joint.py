@@ -187,7 +187,7 @@ def _symbolic_closed_loop(convention):
     sign = -1 if convention == "u=-Kx" else 1
     closed = A + sign * B * sp.Matrix([gains])
     poly = sp.Poly(sp.expand((s * sp.eye(4) - closed).det()), s)
-    coeffs = [sp.simplify(c) for c in reversed(poly.all_coeffs())]  # ascending: c0 ... c4 (= 1)
+    coeffs = [sp.cancel(c) for c in reversed(poly.all_coeffs())]  # ascending: c0 ... c4 (= 1)
     return (m, b, k, d_q, d_theta), gains, coeffs[:4]
 
 
