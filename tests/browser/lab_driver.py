@@ -370,6 +370,19 @@ return {kernel: kernel ? kernel.status : null, busy: panel.sessionContext.isRead
 """
 
 
+# A cheap poll while cells run: kernel status, and per code cell its execution count and state.
+_STATUS_JS = r"""
+const p = Array.from(window.jupyterapp.shell.widgets('main'))
+  .find(w => w.context && w.context.path === arguments[0]);
+if (!p) { return null; }
+const k = p.sessionContext.session && p.sessionContext.session.kernel;
+const cells = p.content.widgets.map(w => w.model.type !== 'code' ? null :
+  {count: w.model.executionCount, state: w.model.executionState || null,
+   empty: !w.model.sharedModel.getSource().trim()});
+return {kernel: k ? k.status : null, cells: cells};
+"""
+
+
 class NotebookPage:
     """One notebook opened in JupyterLab in the given browser.
 
@@ -493,9 +506,15 @@ class NotebookPage:
         wait_for(lambda: self._started(), 30, f"Run All Cells to start in {self.path}")
         return self.wait_execution_done(timeout)
 
+    def status(self):
+        state = self._js(_STATUS_JS, self.path)
+        if state is None:
+            raise BrowserTestError(f"{self.path}: no open notebook panel")
+        return state
+
     def _started(self):
-        s = self.snapshot()
-        code = [c for c in s["cells"] if c["type"] == "code" and c["source"].strip()]
+        s = self.status()
+        code = [c for c in s["cells"] if c and not c["empty"]]
         return (s["kernel"] != "idle" or any(c["state"] == "running" for c in code)
                 or all(c["count"] is not None for c in code))
 
@@ -503,8 +522,8 @@ class NotebookPage:
         stable = {"n": 0}
 
         def done():
-            s = self.snapshot()
-            running = [c for c in s["cells"] if c["type"] == "code" and c["state"] == "running"]
+            s = self.status()
+            running = [c for c in s["cells"] if c and c["state"] == "running"]
             if s["kernel"] == "idle" and not running:
                 stable["n"] += 1
             else:
@@ -622,13 +641,13 @@ class NotebookPage:
 
         cell = self.cell_element(index)
         self._js("arguments[0].scrollIntoView({block: 'center'});", cell)
-        before = self.snapshot()["cells"][index]["count"]
+        before = self.status()["cells"][index]["count"]
         prompt = cell.find_elements(By.CSS_SELECTOR, ".jp-InputPrompt")
         (prompt[0] if prompt else cell).click()  # command mode, this cell selected
         self.menu("Run", "Run Selected Cell and Do not Advance")
 
         def finished():
-            c = self.snapshot()["cells"][index]
+            c = self.status()["cells"][index]
             return c["count"] is not None and c["count"] != before and c["state"] != "running"
 
         wait_for(finished, timeout, f"cell {index} of {self.path} to run")

@@ -200,7 +200,9 @@ def assert_ran_cleanly(run: NotebookRun):
 
 def _uses_widgets(rel):
     src = "\n".join(c.source for c in nbformat.read(REPO / rel, as_version=4).cells if c.cell_type == "code")
-    return bool(re.search(r"\bipywidgets\b|\binteract(ive)?\b", src)), bool(re.search(r"Slider|interact", src))
+    widgets = re.search(r"\bipywidgets\b|\binteract(ive)?\(|^\s*@interact", src, re.M)
+    sliders = re.search(r"Slider\(|\binteract(ive)?\(|^\s*@interact", src, re.M)
+    return bool(widgets), bool(sliders)
 
 
 def assert_widgets_rendered(rel, run):
@@ -307,7 +309,7 @@ def headless_outputs(root, rel, timeout=300):
 
 
 @pytest.mark.parametrize("rel", LABS, ids=[Path(p).parent.name + "-" + Path(p).stem for p in LABS])
-def test_released_lab_in_jupyterlab(browser, lab_server, headless, rel):
+def test_released_lab_in_jupyterlab(browser, lab_server, lab_root, headless, rel):
     run = run_notebook(browser, lab_server, rel)
     assert_ran_cleanly(run)
     released = nbformat.read(REPO / rel, as_version=4)
@@ -316,7 +318,7 @@ def test_released_lab_in_jupyterlab(browser, lab_server, headless, rel):
         assert rows, f"{rel}: cell {i} `check()` printed no table: {run.cells[i]['output_text'][:500]!r}"
         wrong = [r for r in rows if r[3] != "not yet done"]
         assert not wrong, f"{rel}: in the released lab every check should be 'not yet done', got {wrong}"
-    expected = headless[rel].result(timeout=600)
+    expected = headless[rel].result(timeout=600) if rel in headless else headless_outputs(lab_root, rel)
     short = []
     for cell, (images, widgets) in zip(run.cells, expected):
         if cell["dom_images"] < images or cell["dom_widgets"] < widgets:
