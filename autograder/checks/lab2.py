@@ -1,0 +1,316 @@
+"""Checks of lab 2, "Laplace transforms": expected values come from course.models.laplace.
+
+Students return sympy expressions; they are compared by value at sample points (of s or of t),
+so any algebraically equal form passes and the symbols only need the right names.
+"""
+import numpy as np
+import sympy
+
+from autograder.framework import check, expect_close, expect_equal, fail
+from course.models import laplace as lp
+
+LAB = "lab2"
+
+t, s = lp.t, lp.s
+
+
+# ---------------------------------------------------------------------------------------------
+# comparing expressions by value
+# ---------------------------------------------------------------------------------------------
+
+def _values(expr, name, points, what, inputs):
+    """Evaluate a returned expression at points of the variable called ``name``."""
+    if isinstance(expr, (tuple, list)):
+        fail(f"expected one sympy expression, got a {type(expr).__name__} of {len(expr)} items "
+             "(did you forget noconds=True?)", what=what, inputs=inputs)
+    if not isinstance(expr, sympy.Basic):
+        fail(f"expected a sympy expression in {name}, got {type(expr).__name__}", what=what, inputs=inputs)
+    symbols = expr.free_symbols
+    others = sorted({str(x) for x in symbols} - {name})
+    if others:
+        fail(f"expected a function of {name} only, but the result contains {others}", what=what, inputs=inputs)
+    out = []
+    for p in points:
+        try:
+            out.append(complex(sympy.N(expr.subs({x: p for x in symbols}))))
+        except (TypeError, ValueError):
+            fail(f"the result does not evaluate to a number at {name} = {p}", what=what, inputs=inputs)
+    return np.array(out)
+
+
+def _expect_same_function(got, expected, name, points, what, inputs, hint=None):
+    exp_values = _values(expected, name, points, what, inputs)
+    got_values = _values(got, name, points, what, inputs)
+    shown = ", ".join(f"{p:g}" if isinstance(p, float) else str(p) for p in points)
+    expect_close(got_values, exp_values, rtol=1e-7, atol=1e-10,
+                 what=f"{what}, evaluated at {name} = {shown}", inputs=inputs, hint=hint)
+
+
+def _rational(rng, low, high, denominator=4):
+    return sympy.Rational(int(rng.integers(low * denominator, high * denominator + 1)), denominator)
+
+
+# ---------------------------------------------------------------------------------------------
+# A. forward transform
+# ---------------------------------------------------------------------------------------------
+
+def _time_function(rng):
+    """A table function with random parameters, times a random factor; returns (f, abscissa)."""
+    a = _rational(rng, 1, 3)
+    w = int(rng.integers(1, 5))
+    n = int(rng.integers(2, 5))
+    c = int(rng.integers(2, 6))
+    kind = int(rng.integers(0, 6))
+    f, sigma = [
+        (c * sympy.exp(-a * t), -a),
+        (c * t**n, 0),
+        (c * sympy.exp(-a * t) * sympy.cos(w * t), -a),
+        (c * t ** (n - 1) * sympy.exp(-a * t), -a),
+        (c * sympy.sinh(a * t), a),
+        (c * sympy.sin(w * t) + t, 0),
+    ][kind]
+    return f, float(sigma)
+
+
+def _check_transform(student, f, sigma):
+    inputs = {"f": f}
+    got = student.call("transform", f)
+    expected = lp.laplace_transform(f)
+    points = [sigma + 1.5, sigma + 3.0, sigma + 2.0 + 1.0j]
+    _expect_same_function(got, expected, "s", points, "F(s) = L[f(t)]", inputs,
+                          hint="F(s) is the integral of f(t) exp(-s t) from 0 to infinity; sympy.laplace_transform(f, t, s, noconds=True).")
+
+
+@check("transform", points=1)
+def test_transform_public(student, rng):
+    _check_transform(student, sympy.exp(-2 * t) * sympy.sin(3 * t), -2.0)
+    _check_transform(student, *_time_function(rng))
+
+
+@check("transform", points=2, hidden=True)
+def test_transform_hidden(student, rng):
+    for _ in range(3):
+        _check_transform(student, *_time_function(rng))
+
+
+# ---------------------------------------------------------------------------------------------
+# B. inverse transform
+# ---------------------------------------------------------------------------------------------
+
+def _transform_function(rng):
+    a = _rational(rng, 1, 3)
+    w = int(rng.integers(1, 5))
+    n = int(rng.integers(2, 4))
+    c = int(rng.integers(2, 6))
+    kind = int(rng.integers(0, 4))
+    return [
+        c / (s + a) ** n,
+        c * (s + a) / ((s + a) ** 2 + w**2),
+        c / (s * (s + a)),
+        (c * s + 1) / ((s + a) * (s + a + 1) ** 2),
+    ][kind]
+
+
+def _check_inverse(student, F):
+    inputs = {"F": F}
+    got = student.call("inverse", F)
+    _expect_same_function(got, lp.inverse_laplace(F), "t", [0.3, 1.1, 2.7], "f(t) = L^-1[F(s)]", inputs,
+                          hint="sympy.inverse_laplace_transform(F, s, t); a Heaviside(t) factor is fine for t > 0.")
+
+
+@check("inverse", points=1, timeout=30)
+def test_inverse_public(student, rng):
+    _check_inverse(student, 1 / (s * (s + 1) ** 2))
+    _check_inverse(student, _transform_function(rng))
+
+
+@check("inverse", points=2, hidden=True, timeout=30)
+def test_inverse_hidden(student, rng):
+    for _ in range(3):
+        _check_inverse(student, _transform_function(rng))
+
+
+# ---------------------------------------------------------------------------------------------
+# C. partial fractions with repeated poles
+# ---------------------------------------------------------------------------------------------
+
+def _rational_function(rng, multiplicities):
+    """Integer poles with the given multiplicities, leading coefficient != 1, lower-degree integer numerator."""
+    poles = [int(p) for p in rng.choice(np.arange(-5, 1), size=len(multiplicities), replace=False)]
+    lead = int(rng.integers(2, 4))
+    den = sympy.expand(lead * sympy.Mul(*[(s - p) ** m for p, m in zip(poles, multiplicities)]))
+    degree = sum(multiplicities)
+    num = sympy.Poly([int(rng.integers(1, 6))] + [int(x) for x in rng.integers(-3, 4, size=degree - 1)], s)
+    return [int(c) for c in num.all_coeffs()], [int(c) for c in sympy.Poly(den, s).all_coeffs()]
+
+
+def _as_term_dict(terms, what, inputs):
+    if not isinstance(terms, (list, tuple)):
+        fail(f"expected a list of (pole, power, coefficient) tuples, got {type(terms).__name__}", what=what,
+             inputs=inputs)
+    table = {}
+    for item in terms:
+        if not (isinstance(item, (list, tuple)) and len(item) == 3):
+            fail(f"every term must be a (pole, power, coefficient) triple, got {item!r}", what=what, inputs=inputs)
+        pole, power, coefficient = item
+        try:
+            key = (complex(sympy.N(pole)), int(power))
+            value = complex(sympy.N(coefficient))
+        except (TypeError, ValueError):
+            fail(f"the term {item!r} is not made of numbers", what=what, inputs=inputs)
+        if abs(value) > 1e-12:
+            key = (complex(round(key[0].real, 6), round(key[0].imag, 6)), key[1])
+            table[key] = table.get(key, 0) + value
+    return table
+
+
+def _check_residues(student, num, den):
+    inputs = {"num": num, "den": den}
+    what = "partial-fraction terms (pole, power, coefficient)"
+    got = _as_term_dict(student.call("residues", num, den), what, inputs)
+    expected = _as_term_dict(lp.partial_fractions(num, den).as_list(), what, inputs)
+    shown = sorted(((p.real, k) for p, k in expected), reverse=True)
+    got_keys = sorted(((p.real, k) for p, k in got), reverse=True)
+    expect_equal(len(got), len(expected), what="number of nonzero terms (one per pole and power)", inputs=inputs,
+                 hint="A pole of multiplicity m gives m terms, powers 1 to m.")
+    expect_equal(got_keys, shown, what="the (pole, power) pairs of the nonzero terms", inputs=inputs,
+                 hint="A pole of multiplicity m gives m terms, powers 1 to m.")
+    keys = sorted(expected, key=lambda k: (-k[0].real, k[1]))
+    expect_close([got[k] for k in keys], [expected[k] for k in keys], rtol=1e-8, atol=1e-10,
+                 what="coefficients, ordered by decreasing pole, then increasing power",
+                 inputs=inputs,
+                 hint="c_k = 1/(m-k)! d^(m-k)/ds^(m-k) [(s - p)^m F(s)] at s = p; keep den's leading coefficient.")
+
+
+@check("residues", points=2, timeout=30)
+def test_residues_public(student, rng):
+    _check_residues(student, [1], [1, 2, 1, 0])            # the notes' example, 1/(s (s + 1)^2)
+    _check_residues(student, *_rational_function(rng, [2, 1]))
+
+
+@check("residues", points=3, hidden=True, timeout=30)
+def test_residues_hidden(student, rng):
+    _check_residues(student, *_rational_function(rng, [3, 1]))
+    _check_residues(student, *_rational_function(rng, [1, 1, 2]))
+    _check_residues(student, *_rational_function(rng, [1, 1]))
+
+
+# ---------------------------------------------------------------------------------------------
+# D. the arm's step response in the s domain and in time
+# ---------------------------------------------------------------------------------------------
+
+def _arm_cases(rng):
+    """(K, a) exact: underdamped, critically damped and overdamped."""
+    a = _rational(rng, 1, 4, 2)
+    return [(a**2 / 4 * _rational(rng, 2, 6), a), (a**2 / 4, a), (a**2 / 4 * _rational(rng, 1, 3) / 4, a)]
+
+
+def _arm_transform(K, a):
+    return K / (s * (s**2 + a * s + K))
+
+
+def _check_arm_transform(student, K, a):
+    inputs = {"K": K, "a": a}
+    got = student.call("arm_step_transform", K, a)
+    _expect_same_function(got, _arm_transform(K, a), "s", [0.5, 2.0, 1.0 + 1.0j], "Theta_act(s) for a unit step",
+                          inputs, hint="Theta_act(s) = (1/s) * K/(s (s + a) + K).")
+
+
+@check("arm_step_transform", points=1)
+def test_arm_transform_public(student, rng):
+    _check_arm_transform(student, 1, 2)                    # the notes' example
+    K, a = _arm_cases(rng)[0]
+    _check_arm_transform(student, K, a)
+
+
+@check("arm_step_transform", points=1, hidden=True)
+def test_arm_transform_hidden(student, rng):
+    for K, a in _arm_cases(rng):
+        _check_arm_transform(student, K, a)
+
+
+def _check_arm_response(student, K, a):
+    inputs = {"K": K, "a": a}
+    got = student.call("arm_step_response", K, a)
+    expected = lp.inverse_laplace(_arm_transform(K, a))
+    _expect_same_function(got, expected, "t", [0.25, 1.0, 2.5, 6.0], "theta_act(t) after a unit step", inputs,
+                          hint="Invert (1/s) K/(s^2 + a s + K): the response starts at 0 and tends to 1.")
+
+
+@check("arm_step_response", points=2, timeout=30)
+def test_arm_response_public(student, rng):
+    _check_arm_response(student, 1, 2)
+    K, a = _arm_cases(rng)[0]
+    _check_arm_response(student, K, a)
+
+
+@check("arm_step_response", points=2, hidden=True, timeout=30)
+def test_arm_response_hidden(student, rng):
+    for K, a in _arm_cases(rng):
+        _check_arm_response(student, K, a)
+
+
+# ---------------------------------------------------------------------------------------------
+# E. initial and final values
+# ---------------------------------------------------------------------------------------------
+
+def _value_cases(rng):
+    p, q = _rational(rng, 1, 3), _rational(rng, 4, 6)
+    c, z = int(rng.integers(2, 9)), _rational(rng, 1, 4)
+    w = int(rng.integers(1, 4))
+    return [
+        c * (s + z) / (s * (s + p) * (s + q)),     # settles at c z/(p q), starts at 0
+        (c * s + z) / ((s + p) * (s + q)),         # starts at c, decays to 0
+        c / (s * (s**2 + w**2)),                   # oscillates: no final value
+        c / (s * (s - p)),                         # grows: no final value
+    ]
+
+
+def _reference_values(F):
+    try:
+        final = lp.final_value(F)
+    except ValueError:
+        final = None
+    return lp.initial_value(F), final
+
+
+def _check_values(student, F):
+    inputs = {"F": F}
+    got = student.call("initial_final_values", F)
+    if not (isinstance(got, (tuple, list)) and len(got) == 2):
+        fail(f"expected a pair (initial, final), got {type(got).__name__}", what="initial and final values",
+             inputs=inputs)
+    initial, final = _reference_values(F)
+    try:
+        got_initial = complex(sympy.N(got[0]))
+    except (TypeError, ValueError):
+        fail(f"the initial value must be a number, got {got[0]!r}", what="initial value f(0+)", inputs=inputs)
+    expect_close(got_initial, complex(initial), rtol=1e-9, atol=1e-12, what="initial value f(0+)", inputs=inputs,
+                 hint="f(0+) = lim s F(s) as s -> infinity.")
+    if final is None:
+        expect_equal(got[1], None, what="final value (None when the final-value theorem does not apply)",
+                     inputs=inputs, hint="Check the poles of s F(s) first: any with real part >= 0 means no limit.")
+        return
+    if got[1] is None:
+        fail("returned None, but every pole of s F(s) is in the left half-plane, so the theorem applies",
+             what="final value", inputs=inputs)
+    try:
+        got_final = complex(sympy.N(got[1]))
+    except (TypeError, ValueError):
+        fail(f"the final value must be a number or None, got {got[1]!r}", what="final value", inputs=inputs)
+    expect_close(got_final, complex(final), rtol=1e-9, atol=1e-12, what="final value lim f(t), t -> infinity",
+                 inputs=inputs, hint="lim s F(s) as s -> 0.")
+
+
+@check("initial_final_values", points=2, timeout=30)
+def test_values_public(student, rng):
+    _check_values(student, 1 / (s * (s + 1) ** 2))
+    cases = _value_cases(rng)
+    _check_values(student, cases[1])
+    _check_values(student, cases[2])
+
+
+@check("initial_final_values", points=2, hidden=True, timeout=30)
+def test_values_hidden(student, rng):
+    for F in _value_cases(rng):
+        _check_values(student, F)

@@ -1,0 +1,10 @@
+"""Mutant: inverts the closed loop itself (the impulse response) instead of the step response."""
+MUTATES = "arm_step_response"
+
+import sympy
+
+t = sympy.Symbol("t", nonnegative=True)
+s = sympy.Symbol("s")
+
+def arm_step_response(K, a):
+    return sympy.inverse_laplace_transform(K / (s * (s + a) + K), s, t)

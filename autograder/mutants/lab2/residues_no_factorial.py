@@ -1,0 +1,19 @@
+"""Mutant: forgets the 1/(m - k)! factor of the residue formula."""
+MUTATES = "residues"
+
+import sympy
+
+t = sympy.Symbol("t", nonnegative=True)
+s = sympy.Symbol("s")
+
+def residues(num, den):
+    N = sympy.Poly(num, s).as_expr()
+    D = sympy.Poly(den, s)
+    roots = sympy.roots(D)
+    terms = []
+    for p, m in roots.items():
+        reduced = N / (D.LC() * sympy.Mul(*[(s - q) ** roots[q] for q in roots if q != p]))
+        for k in range(1, m + 1):
+            c = sympy.diff(reduced, s, m - k).subs(s, p)
+            terms.append((p, k, sympy.simplify(c)))
+    return terms
