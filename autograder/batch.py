@@ -285,16 +285,27 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
         (out / sub).mkdir(parents=True, exist_ok=True)
     for stale in list((out / "results").glob(_TMP_PREFIX + "*")) + list((out / "feedback").glob(_TMP_PREFIX + "*")):
         stale.unlink(missing_ok=True)
-    module = runner.load_checks(lab, root)
-    cells_spec = _grade_cells(root, lab, module)
     subs = list_submissions(submissions, lab)
     results = load_results(out, lab)
     todo = [(sid, path) for sid, path in subs if sid not in results]
+    grader = None
+    if todo and not scheduler:
+        from autograder.grading import Grader
+
+        # start the zygote first: its imports overlap with the preparation below
+        grader = Grader(lab, root, jobs=jobs, limits=limits, use_bwrap=use_bwrap, hide=[submissions, out])
+    module = runner.load_checks(lab, root)
+    cells_spec = _grade_cells(root, lab, module)
     skipped = len(subs) - len(todo)
     if skipped:
         log(f"resuming: {skipped} of {len(subs)} submissions already graded")
-    # derived files of results written before an interruption
-    _finish_derived(out, lab, results, cells_spec, [sid for sid, _ in subs if sid in results])
+    # derived files of results written before an interruption; the gradebook (slow to open) is
+    # brought up to date in the background while the zygote imports its libraries
+    write_grades_csv(out, results)
+    resumed = [sid for sid, _ in subs if sid in results]
+    gb_thread = threading.Thread(target=sync_gradebook, args=(out, lab, dict(results), cells_spec, resumed),
+                                 daemon=True)
+    gb_thread.start()
     bar = _progress(len(subs), skipped, progress)
     lock = threading.Lock()
     new = []
@@ -323,10 +334,7 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
         if scheduler:
             _run_dask(scheduler, lab, root, todo, load, record, limits, use_bwrap, jobs)
         else:
-            from autograder.grading import Grader
-
-            hide = [submissions, out]
-            with Grader(lab, root, jobs=jobs, limits=limits, use_bwrap=use_bwrap, hide=hide) as grader:
+            with grader:
                 with ThreadPoolExecutor(max_workers=grader.jobs) as pool:
                     pending = set()
                     it = iter(todo)
@@ -341,6 +349,7 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
                         f.result()
     if bar is not None:
         bar.close()
+    gb_thread.join()
     _finish_derived(out, lab, results, cells_spec, new)
     return {"graded": len(new), "skipped": skipped, "results": results}
 

@@ -133,6 +133,7 @@ class Grader:
         hide = [self.root / "solutions", self.root / "autograder" / "checks", self.root / "autograder" / "mutants",
                 self.root / ".git", self.root / "gradebook.db"] + [Path(h) for h in hide]
         self.sandbox = Sandbox(labs_dir=self.root / "labs" / lab, hide=hide, use_bwrap=use_bwrap)
+        import scipy.optimize  # noqa: F401  (used by expect_close(sort="complex"); import while the zygote starts)
         self._slots = queue.Queue()
         for i in range(self.jobs):
             self._slots.put(i)

@@ -61,6 +61,23 @@ def _student_id():
     return current_student_id()
 
 
+def _adopt_nbgrader_student_id():
+    """Under ``nbgrader autograde`` (cwd ``.../autograded/<student>/<lab>``) make the student id known.
+
+    ``course grade`` sets ``COURSE_STUDENT_ID`` for the notebook; nbgrader cannot, so the folder
+    layout stands in for it. Then ``course.seeding.student_rng`` inside the notebook gives the same
+    per-student inputs under both graders, and the two agree on every score.
+    """
+    if os.environ.get("COURSE_STUDENT_ID"):
+        return
+    cwd = Path.cwd()
+    if len(cwd.parts) >= 3 and cwd.parent.parent.name in ("submitted", "autograded"):
+        os.environ["COURSE_STUDENT_ID"] = cwd.parent.name
+
+
+_adopt_nbgrader_student_id()
+
+
 def format_table(results):
     """Return the check table printed by :func:`check`.
 

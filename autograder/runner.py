@@ -84,10 +84,17 @@ def read_notebook(source):
         raise NotebookError(f"the file is not valid JSON ({str(exc)[:80]}); it may be truncated") from None
     if not isinstance(raw, dict) or "nbformat" not in raw:
         raise NotebookError("the file is JSON but not a Jupyter notebook (no 'nbformat' field)")
-    try:
-        nb = nbformat.reads(text, as_version=4)
-    except Exception as exc:
-        raise NotebookError(f"the notebook could not be read by nbformat ({type(exc).__name__})") from None
+    if raw.get("nbformat") == 4 and isinstance(raw.get("cells"), list):
+        # current format: take the structure as it is (schema validation costs more than grading a cell)
+        for cell in raw["cells"]:
+            if isinstance(cell, dict) and isinstance(cell.get("source"), list):
+                cell["source"] = "".join(str(s) for s in cell["source"])
+        nb = nbformat.from_dict(raw)
+    else:
+        try:
+            nb = nbformat.reads(text, as_version=4)
+        except Exception as exc:
+            raise NotebookError(f"the notebook could not be read by nbformat ({type(exc).__name__})") from None
     cells = nb.get("cells")
     if not isinstance(cells, list):
         raise NotebookError("the notebook has no list of cells")
@@ -97,7 +104,10 @@ def read_notebook(source):
 
 
 def _is_test_cell(cell):
-    meta = (cell.get("metadata") or {}).get("nbgrader") or {}
+    meta = cell.get("metadata")
+    meta = meta.get("nbgrader") if isinstance(meta, dict) else None
+    if not isinstance(meta, dict):
+        return False
     return bool(meta.get("grade")) and not bool(meta.get("solution"))
 
 

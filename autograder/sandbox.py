@@ -224,17 +224,24 @@ class Sandbox:
                                      env=env, start_new_session=True, close_fds=True)
         child.close()
         self._ctl = parent
-        parent.settimeout(start_timeout)
+        self._start_timeout = start_timeout
+        self.features = None
+        self.kind = "bwrap" if self.use_bwrap else "rlimits"
+
+    def wait_ready(self):
+        """Wait for the zygote's imports to finish (done lazily so the grader can prepare meanwhile)."""
+        if self.features is not None:
+            return
+        self._ctl.settimeout(self._start_timeout)
         try:
-            hello = json.loads(parent.recv(65536) or b"{}")
-        except (socket.timeout, ValueError):
+            hello = json.loads(self._ctl.recv(65536) or b"{}")
+        except (socket.timeout, ValueError, OSError):
             hello = {}
-        parent.settimeout(None)
+        self._ctl.settimeout(None)
         if hello.get("op") != "hello":
             self.close()
             raise RuntimeError("the grading zygote did not start (run with AUTOGRADER_DEBUG=1 to see why)")
         self.features = hello.get("features", {})
-        self.kind = "bwrap" if self.use_bwrap else "rlimits"
 
     def alive(self):
         return self.proc.poll() is None
@@ -244,6 +251,7 @@ class Sandbox:
         data_p, data_c = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
         stat_p, stat_c = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
         with self._lock:
+            self.wait_ready()
             self._counter += 1
             token = self._counter
             req = {"op": "spawn", "token": token, "slot": int(slot), "limits": limits.to_dict(),
@@ -431,6 +439,10 @@ def zygote_main():
 
         plt.figure()
         plt.close("all")
+        from autograder import runner
+
+        runner.read_notebook(b'{"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": '
+                             b'[{"cell_type": "code", "source": "", "metadata": {}, "outputs": [], "execution_count": null}]}')
     except Exception:
         pass
     gc.collect()

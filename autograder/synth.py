@@ -13,7 +13,8 @@ import nbformat
 
 from autograder import course_check
 
-__all__ = ["load_lab", "solution_cells", "fill", "append", "to_bytes", "standard_variants"]
+__all__ = ["load_lab", "solution_cells", "fill", "append", "insert_after_definition", "to_bytes",
+           "standard_variants"]
 
 _MARKERS = ("### BEGIN SOLUTION", "### END SOLUTION")
 
@@ -71,6 +72,24 @@ def append(nb, *sources):
     return nb
 
 
+def insert_after_definition(nb, source, function):
+    """Return a copy of ``nb`` with a code cell inserted right after the cell defining ``function``.
+
+    Graders that run test cells in notebook order (nbgrader) then see the replacement too.
+    """
+    import re
+
+    nb = copy.deepcopy(nb)
+    pattern = re.compile(rf"^\s*def\s+{re.escape(function)}\s*\(", re.M)
+    index = next((i for i, c in enumerate(nb.cells) if c.cell_type == "code" and pattern.search(c.source)), None)
+    cell = nbformat.v4.new_code_cell(source)
+    if index is None:
+        nb.cells.append(cell)
+    else:
+        nb.cells.insert(index + 1, cell)
+    return nb
+
+
 def to_bytes(nb):
     """Serialise a notebook as Jupyter does."""
     return (nbformat.writes(nb) + "\n").encode("utf-8")
@@ -105,7 +124,8 @@ def standard_variants(root, lab, count=40):
             keep = ids[: max(1, len(ids) // 2)] if len(ids) > 1 else []
             nb = fill(released, solution, keep)
         elif kind == "wrong":
-            nb = append(full, mutants[(i // 4) % len(mutants)].source) if mutants else released
+            m = mutants[(i // 4) % len(mutants)] if mutants else None
+            nb = insert_after_definition(full, m.source, m.mutates) if m else released
         else:
             nb = fill(released, solution)
             broken_first = True
