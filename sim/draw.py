@@ -102,7 +102,7 @@ def animate(frames, bounds, title="", interval=40):
     -------
     matplotlib.animation.FuncAnimation
     """
-    fig, ax = plt.subplots(figsize=(5, 5))
+    fig, ax = plt.subplots(figsize=(5, 5), dpi=72)     # every frame becomes a PNG: keep them light
 
     def show(k):
         t, items = frames[k]
