@@ -59,3 +59,20 @@ def test_ball_placer_without_a_front_end():
     assert placer.place(2.5, 0.0, show=False) is None       # outside the world: refused
     rec = placer.place(0.9, 0.4, show=False)
     assert len(rec) == 100 and placer.recorder is rec
+
+
+def test_ball_placer_click_path_with_ipympl():
+    pytest.importorskip("ipympl")
+    import subprocess
+    import sys
+    code = (
+        "import matplotlib; matplotlib.use('module://ipympl.backend_nbagg')\n"
+        "from sim.notebook import BallPlacer\n"
+        "from sim.scenes import build, default_controller\n"
+        "p = BallPlacer(lambda: build('roger'), default_controller, seconds=0.05)\n"
+        "class Click: xdata, ydata = 0.8, 0.5\n"
+        "p._on_click(Click())\n"
+        "print('steps', len(p.recorder))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "steps 50" in out.stdout
