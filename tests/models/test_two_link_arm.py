@@ -26,7 +26,7 @@ def _lagrangian_reference(arm):
     subs = {th1.diff(t, 2): sp.Symbol("a1"), th2.diff(t, 2): sp.Symbol("a2")}
     subs2 = {th1.diff(t): w1, th2.diff(t): w2}
     subs3 = {th1: q1, th2: q2}
-    eqs = [sp.simplify(e.subs(subs).subs(subs2).subs(subs3)) for e in eqs]
+    eqs = [sp.expand(e.subs(subs).subs(subs2).subs(subs3)) for e in eqs]
     a = sp.symbols("a1 a2")
     M = sp.Matrix([[e.diff(ai) for ai in a] for e in eqs])
     V = sp.Matrix([e.subs({a[0]: 0, a[1]: 0}) for e in eqs])
