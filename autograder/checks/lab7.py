@@ -307,8 +307,8 @@ def _check_foveation(student, rng):
     expect_true(max(offsets) <= 1.0 and max(abs(w) for w in rates) < 0.5,
                 f"after 1.5 s the ball's image is {offsets[0]:.2f} px (left eye) and {offsets[1]:.2f} px (right eye) "
                 f"from the image centre, eye rates {rates[0]:.3f} and {rates[1]:.3f} rad/s (wanted: within 1 px, "
-                "eyes at rest)", what="foveation in the simulator",
-                inputs={"ball": ball, "eye gains": gains["eye"]}, function="controller_gains")
+                "eyes at rest)", what=f"foveation in the simulator (ball at {ball} m, your eye gains {gains['eye']})",
+                function="controller_gains")
 
 
 @check("controller_gains", points=2)
@@ -327,15 +327,15 @@ def _check_reach(student, rng, n, limit=4.0):
     for _ in range(n):
         ball = ball_position(rng)
         ctrl, scene, _ = _episode(pieces, gains, ball, limit, reach=True)
-        inputs = {"ball": ball, "gains": gains}
+        what = f"visually guided reach (ball at {ball} m, your gains {gains})"
         if ctrl.phase == "look":
             fail(f"the eyes never settled on the ball within {limit:g} s (both image errors below 0.01 rad and "
                  "eye rates below 0.2 rad/s for 10 control periods), so Roger never reached",
-                 what="visually guided reach", inputs=inputs, function="controller_gains")
+                 what=what, function="controller_gains")
         if ctrl.phase == "reach":
             fail(f"Roger reached with the {ctrl.arm} arm toward the estimated ball position "
                  f"({ctrl.estimate[0]:.3f}, {ctrl.estimate[1]:.3f}) m but the hand did not touch the ball within "
-                 f"{limit:g} s", what="visually guided reach", inputs=inputs, function="controller_gains")
+                 f"{limit:g} s", what=what, function="controller_gains")
 
 
 @check("controller_gains", points=2)
