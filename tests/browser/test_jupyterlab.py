@@ -1,21 +1,24 @@
 """A student in a real browser: JupyterLab in Debian's headless Chromium runs every chapter and released lab.
 
 One JupyterLab server (from this environment, on a loopback port, in a temporary copy of ``chapters/`` and
-``labs/``) and one browser serve the whole module. Each notebook is opened by URL, run with
-*Run > Run All Cells* and closed with *File > Close and Shut Down Notebook*. The checks:
+``labs/``) and one browser serve the whole module. Each notebook is opened with *File > Open from Path*
+(the first one by URL), run with *Run > Run All Cells* and closed with *File > Close and Shut Down
+Notebook*. The checks:
 
 * no error output and every code cell executed;
 * every image and widget output the kernel sent is rendered on the page (pixels, widget views);
 * each chapter renders at least one figure; notebooks that use ipywidgets show their sliders;
 * each released lab renders at least the figures and widgets the same notebook produces when executed
-  headless (nbclient), cell by cell;
-* in lab 1 (until it lands: the first released lab), the reference solution of one graded function is pasted into its cell through the editor, run,
-  and the printed ``check()`` table shows that function's checks passed and every other one not yet done;
-* in lab 7 (Roger), the viewer cell draws (a canvas or image with varied pixels); a screenshot is kept at
-  ``build/artifacts/roger_viewer.png``.
+  headless (nbclient), cell by cell, and its ``check()`` table says "not yet done" everywhere;
+* in lab 1 (until it is released: the first released lab) the reference solution of one graded function
+  is pasted into its cell through the editor and run; the ``check()`` table then shows that function's
+  checks passed and every other one not yet done;
+* in lab 7 (Roger) every solution is pasted in, the lab runs with all public checks passed, the viewer's
+  "place and run" button is pressed and the viewer draws an animation whose last frame differs from its
+  first; the screenshot is kept at ``build/artifacts/roger_viewer.png``.
 
-Screenshots of every notebook (and of each failure) go to ``build/artifacts/browser/``.
-Missing Chromium or chromedriver is a failure, never a skip.
+Screenshots of every notebook (and of each failure) and a one-line summary per notebook go to
+``build/artifacts/browser/``. Missing Chromium or chromedriver is a failure, never a skip.
 """
 from __future__ import annotations
 
