@@ -64,6 +64,16 @@ class ComputedTorquePD:
         Which entries of the scene's ``q`` are the shoulder and elbow (others get zero torque).
     n_dof : int, optional
         Length of the torque list returned.
+
+    Examples
+    --------
+    >>> from course.models.roger import ARM
+    >>> from sim import run
+    >>> from sim.two_link_arm import TwoLinkArmScene
+    >>> scene = TwoLinkArmScene()
+    >>> rec = run(scene, ComputedTorquePD(scene.model, (36.0, 36.0), (12.0, 12.0), (0.5, -0.5)), 3.0)
+    >>> [round(float(v), 3) for v in rec.actual[-1]]
+    [0.5, -0.5]
     """
 
     def __init__(self, arm, kp, kd, reference, joints=(0, 1), n_dof=2):

@@ -27,6 +27,14 @@ def draw_scene(ax, items, bounds, title=None):
     Returns
     -------
     matplotlib.axes.Axes
+
+    Examples
+    --------
+    >>> from sim.scenes import build
+    >>> scene = build("two_link_arm")
+    >>> _, ax = plt.subplots()
+    >>> draw_scene(ax, scene.draw_items(), scene.bounds, "arm").get_xlabel()
+    'x [m]'
     """
     ax.clear()
     for item in items:
@@ -138,6 +146,15 @@ def snapshot(scene, path, title=None):
         PNG file to write.
     title : str, optional
         Figure title (the scene's name and time by default).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from sim.scenes import build
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "roger.png"
+    >>> snapshot(build("roger", ball=(0.8, 0.5)), path)
+    >>> path.stat().st_size > 1000
+    True
     """
     fig, ax = plt.subplots(figsize=(5, 5))
     draw_scene(ax, scene.draw_items(), scene.bounds, title or f"{scene.name} at t = {scene.time:.2f} s")

@@ -102,6 +102,16 @@ class Recorder:
         ----------
         path : str or pathlib.Path
             File to write.
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> rec = Recorder(("joint",), ("rad",))
+        >>> rec.append(0.0, [0.0], [0.0], [1.0], [2.0], ())
+        >>> path = pathlib.Path(tempfile.mkdtemp()) / "log.csv"
+        >>> rec.to_csv(path)
+        >>> path.read_text().splitlines()[1]
+        '0.000000,1,0,1,2'
         """
         header = ["time_s"]
         for name, unit in zip(self.dof_names, self.dof_units):
@@ -139,6 +149,15 @@ class Recorder:
         -------
         matplotlib.axes.Axes
             The axes drawn in.
+
+        Examples
+        --------
+        >>> rec = Recorder(("joint",), ("rad",), title="demo")
+        >>> rec.append(0.0, [0.0], [0.0], [1.0], [2.0], ())
+        >>> rec.append(0.1, [0.5], [1.0], [1.0], [1.0], ())
+        >>> ax = rec.plot("error")
+        >>> ax.get_xlabel(), ax.get_ylabel(), ax.get_title()
+        ('time [s]', 'error [rad]', 'demo: error against time')
         """
         import matplotlib.pyplot as plt
 

@@ -36,6 +36,20 @@ def add_two_link_arm(space, arm, shoulder, q, colour="steelblue", hand_radius=No
         Drawing colour.
     hand_radius : float, optional
         Radius of a circle shape at the hand (for touch); none by default.
+
+    Returns
+    -------
+    tuple
+        ``(link1, link2, hand)``: the two bodies and the hand shape (None without ``hand_radius``).
+
+    Examples
+    --------
+    >>> import pymunk
+    >>> from course.models.roger import ARM
+    >>> space = pymunk.Space()
+    >>> link1, link2, hand = add_two_link_arm(space, ARM, (0.0, 0.18), (math.pi / 2, 0.0))
+    >>> [round(c, 6) + 0.0 for c in link2.local_to_world((ARM.l2, 0.0))]
+    [0.0, 1.18]
     """
     x0, y0 = shoulder
     link1 = pymunk.Body(arm.m1, max(arm.i1, MIN_MOMENT))
