@@ -150,40 +150,74 @@ def _unique_conjugate_closed(roots, tol=1e-8):
     return out[order]
 
 
+def _lambertw_from_log(log_z, k):
+    """Branch ``k`` of Lambert W at ``z = exp(log_z)``; for huge ``|z|`` solve ``w + log w = log z + 2 pi i k``."""
+    if log_z.real < 600.0:
+        return complex(special.lambertw(np.exp(log_z), k))
+    w = log_z + 2j * np.pi * k
+    for _ in range(60):
+        w = log_z + 2j * np.pi * k - np.log(w)
+    return complex(w)
+
+
 def _lambert_seeds(a, K, t0, branches):
-    """Estimates of the roots from the Lambert W function.
+    """Estimates of the roots from the Lambert W function, for both ends of the root chain.
 
-    With ``u = s + a/2`` the equation reads ``u^2 - a^2/4 + K e^{a t0/2} e^{-u t0} = 0``; dropping
-    ``a^2/4`` (small next to ``u^2`` far from the origin) leaves ``u = +-j sqrt(C) e^{-u t0/2}`` with
+    Far from the origin: with ``u = s + a/2`` the equation reads ``u^2 - a^2/4 + K e^{a t0/2} e^{-u t0} = 0``;
+    dropping ``a^2/4`` (small next to ``u^2``) leaves ``u = +-j sqrt(C) e^{-u t0/2}`` with
     ``C = K e^{a t0/2}``, whose solutions are ``u = (2/t0) W_k(+-j sqrt(C) t0/2)``.
+    Near the origin (long delays, ``|s| << a``): dropping ``s^2`` leaves ``a s = -K e^{-s t0}``, so
+    ``s = W_k(-K t0/a) / t0``.
     """
-    root_c = np.sqrt(complex(K * np.exp(a * t0 / 2.0)))
     seeds = []
+    # log of j sqrt(C) t0/2, kept in logarithms so that long delays cannot overflow
+    log_mag = 0.5 * np.log(abs(K)) + a * t0 / 4.0 + np.log(t0 / 2.0)
+    phase_k = 0.0 if K > 0 else np.pi / 2.0
     for sign in (1.0, -1.0):
-        arg = sign * 1j * root_c * t0 / 2.0
+        log_z = complex(log_mag, sign * (np.pi / 2.0 + phase_k))
         for k in range(-branches, branches + 1):
-            seeds.append(2.0 / t0 * complex(special.lambertw(arg, k)) - a / 2.0)
-    return seeds
+            seeds.append(2.0 / t0 * _lambertw_from_log(log_z, k) - a / 2.0)
+    if a != 0.0:
+        arg = -K * t0 / a
+        for k in range(-branches, branches + 1):
+            seeds.append(complex(special.lambertw(arg, k)) / t0)
+    return [z for z in seeds if np.isfinite(z)]
 
 
-def _contour_phase_change(f, corners, start_points=512, max_points=2 ** 20):
-    """Total change of arg f along a closed polygon, sampled finely enough that no jump exceeds 0.3 rad."""
-    total = 0.0
-    for p, q in zip(corners, corners[1:] + corners[:1]):
-        n = start_points
-        while True:
-            t = np.linspace(0.0, 1.0, n + 1)
-            values = f(p + (q - p) * t)
-            if np.any(values == 0) or not np.all(np.isfinite(values)):
-                raise ValueError("a root lies on the counting contour; move the box edge")
-            dphi = np.angle(values[1:] / values[:-1])
-            if np.max(np.abs(dphi)) < 0.3 or n >= max_points:
-                break
-            n *= 4
-        if np.max(np.abs(dphi)) >= 0.3:
-            raise RuntimeError("the contour needs more samples than allowed; the count would be unreliable")
-        total += float(np.sum(dphi))
-    return total
+def _edge_phase_change(f, p, q, t0, start_points=512, max_points=2 ** 20, max_step=0.3):
+    """Change of arg f along the segment p -> q, refined where the phase moves by ``max_step`` or more.
+
+    The exponential ``e^{-s t0}`` turns by ``|ds| t0`` radians between samples; the first grid keeps that
+    below 0.25 rad, since a coarser grid could alias a full turn into a small apparent step.
+    """
+    n0 = max(start_points, int(np.ceil(abs(q - p) * t0 / 0.25)))
+    if n0 > max_points:
+        raise RuntimeError("the contour cannot be sampled finely enough (box too large for the delay?); "
+                           "the count would be unreliable")
+    t = np.linspace(0.0, 1.0, n0 + 1)
+    values = f(p + (q - p) * t)
+    while True:
+        if np.any(values == 0) or not np.all(np.isfinite(values)):
+            raise ValueError("a root lies on the counting contour; move the box edge")
+        dphi = np.angle(values[1:] / values[:-1])
+        coarse = np.abs(dphi) >= max_step
+        if not coarse.any():
+            return float(np.sum(dphi))
+        widths = np.diff(t)[coarse]
+        if t.size > max_points or np.min(widths) < 1e-13:
+            raise RuntimeError("the contour cannot be sampled finely enough (box too large for the delay?); "
+                               "the count would be unreliable")
+        # Halve only the intervals where the phase moved too much.
+        t_mid = 0.5 * (t[:-1] + t[1:])[coarse]
+        t = np.concatenate([t, t_mid])
+        values = np.concatenate([values, f(p + (q - p) * t_mid)])
+        order = np.argsort(t, kind="stable")
+        t, values = t[order], values[order]
+
+
+def _contour_phase_change(f, corners, t0):
+    """Total change of arg f around a closed polygon."""
+    return sum(_edge_phase_change(f, p, q, t0) for p, q in zip(corners, corners[1:] + corners[:1]))
 
 
 def count_roots_in_box(a, K, t0, re_min, re_max, im_max):
@@ -208,7 +242,7 @@ def count_roots_in_box(a, K, t0, re_min, re_max, im_max):
     """
     corners = [complex(re_min, -im_max), complex(re_max, -im_max),
                complex(re_max, im_max), complex(re_min, im_max)]
-    change = _contour_phase_change(lambda s: delay_characteristic(s, a, K, t0), corners)
+    change = _contour_phase_change(lambda s: delay_characteristic(s, a, K, t0), corners, float(t0))
     return int(round(change / (2.0 * np.pi)))
 
 

@@ -295,3 +295,15 @@ def test_critical_gain_puts_the_rightmost_roots_on_the_imaginary_axis(a, t0):
     r = L.delay_roots(a, K, t0, n=2)
     np.testing.assert_allclose(r.real, 0.0, atol=1e-9)
     assert L.rightmost_root_real_part(a, 0.95 * K, t0) < 0 < L.rightmost_root_real_part(a, 1.05 * K, t0)
+
+
+@pytest.mark.parametrize("a,K,t0", [(2.0, 0.5, 1e-5), (2.0, 0.5, 1000.0), (2.0, 1e4, 0.01), (10.0, 1e-3, 3.0)])
+def test_extreme_delays_and_gains(a, K, t0):
+    """Very short delays push roots to Re s ~ -1e6; very long ones crowd them near the origin."""
+    r = L.delay_roots(a, K, t0, n=12)
+    assert r.size == 12 and np.all(relative_residual(r, a, K, t0) < 1e-11)
+    # a box edge halfway between the 4th/5th or 6th/7th distinct real parts, chosen here
+    k = 4 if r[3].real - r[4].real > 1e-9 else 6
+    re_min = 0.5 * (r[k - 1].real + r[k].real)
+    im_max = 1.05 * np.sqrt(K) * np.exp(-re_min * t0 / 2) + 1.0
+    assert L.count_roots_in_box(a, K, t0, re_min, 10.0 + np.sqrt(K), im_max) == k
