@@ -486,8 +486,6 @@ class NotebookPage:
                     return el
             return None
 
-        wait_for(top_item, timeout, f"the menu bar entry {top!r}").click()
-
         def menu_item():
             for el in self._find(".lm-Menu:not(.lm-MenuBar) .lm-Menu-item"):
                 label = el.find_elements(By.CSS_SELECTOR, ".lm-Menu-itemLabel")
@@ -495,7 +493,26 @@ class NotebookPage:
                     return el
             return None
 
-        wait_for(menu_item, timeout, f"the menu entry {top} > {item}").click()
+        from selenium.common.exceptions import WebDriverException
+        from selenium.webdriver.common.keys import Keys
+
+        for attempt in range(3):
+            try:
+                wait_for(top_item, timeout, f"the menu bar entry {top!r}").click()
+                entry = wait_for(menu_item, timeout, f"the menu entry {top} > {item}")
+                if "lm-mod-disabled" in (entry.get_attribute("class") or ""):
+                    raise BrowserTestError(f"the menu entry {top} > {item} is disabled")
+                entry.click()
+                return
+            except (WebDriverException, BrowserTestError):
+                if attempt == 2:
+                    raise
+                # a re-render swallowed the click or the wrong panel had focus: close the menu, refocus, retry
+                with suppress(WebDriverException):
+                    self.driver.switch_to.active_element.send_keys(Keys.ESCAPE)
+                time.sleep(0.5)
+                with suppress(Exception):
+                    self.focus_notebook()
 
     def run_all_from_menu(self, timeout=300):
         """Run > Run All Cells, then wait until nothing is queued or running; returns a :class:`NotebookRun`."""

@@ -153,6 +153,10 @@ def browser(tmp_path_factory, lab_server):
     service = psutil.Process(driver.service.process.pid)
     yield driver
     procs = [service] + service.children(recursive=True)  # chromedriver, chromium and its helpers
+    with contextlib.suppress(Exception):  # the page's console errors, for diagnosing a failure
+        SHOTS.mkdir(parents=True, exist_ok=True)
+        (SHOTS / "console.log").write_text("\n".join(f"{e.get('level')} {e.get('message')}"
+                                                   for e in driver.get_log("browser")))
     driver.quit()
     _, alive = psutil.wait_procs(procs, timeout=10)
     for p in alive:
