@@ -83,10 +83,11 @@ def run_window(build, make_controller, size=700, fps=50, max_frames=None, **run_
     Left click: put the ball there (scenes with a ball). Space: pause or resume.
     R: reset. Q or Escape: quit.
     """
+    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     import pygame
 
-    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-    pygame.init()
+    pygame.display.init()            # only what the window needs (no audio device wanted)
+    pygame.font.init()
     try:
         scene = build()
         simulation = Simulation(scene, make_controller(scene), **run_options)

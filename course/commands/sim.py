@@ -37,8 +37,15 @@ def run(args):
     make = _builder(args)
     options = {"control_period": args.control_period, "latency": args.latency}
     if not args.headless:
+        import os
+        os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+        import pygame
         from sim.viewer import run_window
-        run_window(make, default_controller, **options)
+        try:
+            run_window(make, default_controller, **options)
+        except pygame.error as exc:          # no screen (a server, a container): say what to do
+            print(f"course sim: cannot open a window ({exc}); run with --headless to write files instead")
+            return 1
         return 0
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
