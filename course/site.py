@@ -93,7 +93,8 @@ def execute_notebook(path, timeout=300):
     nb = nbformat.read(path, as_version=4)
     # The kernel inherits this; the inline backend turns figures into the image outputs the page shows.
     os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
-    NotebookClient(nb, timeout=timeout, kernel_name="python3",
+    # The kernel's start-up warnings (e.g. about its loopback transport) would drown the progress bar.
+    NotebookClient(nb, timeout=timeout, kernel_name="python3", extra_arguments=["--IPKernelApp.log_level=ERROR"],
                    resources={"metadata": {"path": str(path.parent)}}).execute()
     return nb
 
