@@ -119,6 +119,8 @@ def run_window(build, make_controller, size=700, fps=50, max_frames=None, **run_
                         if forget:
                             forget()
                         simulation.recorder.mark(scene.time, "ball placed")
+            if not running:
+                break
             if not paused:
                 simulation.advance(steps_per_frame)
             status = f"t = {scene.time:6.2f} s" + ("  (paused)" if paused else "")

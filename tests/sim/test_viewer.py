@@ -76,3 +76,19 @@ def test_ball_placer_click_path_with_ipympl():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert "steps 50" in out.stdout
+
+
+def test_window_reset_rebuilds_the_scene_and_q_quits():
+    import pygame
+    pygame.display.init()
+    pygame.display.set_mode((200, 200))
+    built = []
+
+    def make():
+        built.append(build("direct_drive"))
+        return built[-1]
+    pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=pygame.K_r))
+    pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=pygame.K_q))
+    rec = run_window(make, default_controller, size=200, max_frames=50)
+    assert len(built) == 2                 # built once at the start, once more on R
+    assert len(rec) == 0                   # Q in the first frame: nothing simulated after the reset
