@@ -3,7 +3,9 @@
 For every scene three loops run the same space for the same number of 1 ms steps:
 
 * ``sim``: :func:`sim.run` with a :class:`sim.controllers.PD` on every actuated DOF (recorder on);
-* ``raw+PD``: a hand-written pymunk loop doing the same PD through pymunk's properties;
+* ``raw+PD``: a hand-written pymunk loop doing the same PD through pymunk's properties (for the
+  scenes whose physics is pymunk alone; the motor's electrical loop and the finger's tendons are
+  Python code of the scene, so they have no "raw" equivalent);
 * ``raw``: ``space.step`` alone (with the scene's substeps), no control at all.
 
 The last two lines are the Roger figures: the real-time factor of ``sim`` with PD on all six
@@ -134,8 +136,9 @@ def main(argv=None):
         loop = raw_pd_loop(name, steps)
         t_raw_pd = best_of(args.repeats, loop) if loop else float("nan")
         results[name] = (t_sim, t_raw_pd, t_raw)
-        print(f"{name:15s} {steps / t_sim:15.0f} {steps / t_raw_pd:15.0f} {steps / t_raw:13.0f} "
-              f"{args.seconds / t_sim:11.1f} {t_sim / t_raw_pd:11.2f}")
+        raw_pd = f"{steps / t_raw_pd:15.0f}" if loop else f"{'n/a':>15s}"
+        ratio = f"{t_sim / t_raw_pd:11.2f}" if loop else f"{'n/a':>11s}"
+        print(f"{name:15s} {steps / t_sim:15.0f} {raw_pd} {steps / t_raw:13.0f} {args.seconds / t_sim:11.1f} {ratio}")
     t_sim, t_raw_pd, t_raw = results["roger"]
     print(f"roger_overhead_vs_step_only: {t_sim / t_raw:.2f}")
     print(f"roger_realtime_factor: {args.seconds / t_sim:.1f}")
