@@ -80,6 +80,11 @@ def test_readme_commands_work_as_written(scratch_kit):
             # The instructor section grades `submitted/`: give it a class to grade.
             write_sample_class("lab1" if "lab1" in command else command.split()[2], scratch_kit / "submitted",
                                root=scratch_kit, size=8)
+        if command.startswith("make "):
+            # The copy shares the kit's environment: a make target that would reinstall it from the copy
+            # would re-point the kit's editable install at a temporary folder. Refuse instead.
+            fresh = _run(command.replace("make ", "make -q ", 1), scratch_kit)
+            assert fresh.returncode == 0, f"{command!r} would rebuild the shared environment; run it in the kit first"
         done = _run(command, scratch_kit)
         assert done.returncode == 0, f"README command failed: {command}\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}"
         ran.append(command)
