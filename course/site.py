@@ -6,6 +6,7 @@ as data URIs, and no page loads anything from the network.
 from __future__ import annotations
 
 import concurrent.futures
+import hashlib
 import html
 import os
 import re
@@ -13,9 +14,12 @@ from pathlib import Path
 
 import nbformat
 
-__all__ = ["chapter_paths", "chapter_title", "execute_notebook", "render_chapter", "build_site"]
+__all__ = ["CACHE_DIR", "chapter_paths", "chapter_title", "source_fingerprint", "execute_notebook", "render_chapter",
+           "build_site"]
 
 ROOT = Path(__file__).resolve().parents[1]
+#: Executed chapters, keyed by the fingerprint of what they depend on.
+CACHE_DIR = ROOT / "build" / "executed"
 _WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
 _DISPLAY_MATH = re.compile(r"\$\$(.+?)\$\$", re.S)
 _INLINE_MATH = re.compile(r"(?<![\\$])\$(?!\$)([^$\n]+?)(?<!\\)\$")
@@ -74,7 +78,46 @@ def chapter_title(nb, fallback="Untitled chapter"):
     return fallback
 
 
-def execute_notebook(path, timeout=300):
+def source_fingerprint(path):
+    """Return a hash of a notebook and of everything its execution depends on in the kit.
+
+    Two executions with the same fingerprint give the same outputs: the notebook's bytes, the
+    library sources (``course/``, ``sim/``, ``autograder/``) and the pinned environment are hashed.
+
+    Parameters
+    ----------
+    path : path-like
+        A notebook.
+
+    Returns
+    -------
+    str
+        Hex digest.
+
+    Examples
+    --------
+    >>> p = chapter_paths()[0]
+    >>> source_fingerprint(p) == source_fingerprint(p)
+    True
+    """
+    digest = hashlib.sha256(Path(path).read_bytes())
+    for pkg in ("course", "sim", "autograder"):
+        for src in sorted((ROOT / pkg).rglob("*.py")):
+            digest.update(str(src.relative_to(ROOT)).encode())
+            digest.update(src.read_bytes())
+    lock = ROOT / "requirements.lock"
+    if lock.exists():
+        digest.update(lock.read_bytes())
+    # Chapters shorten their long sweeps under COURSE_FAST=1, so it changes the outputs.
+    digest.update(f"COURSE_FAST={os.environ.get('COURSE_FAST', '')}".encode())
+    return digest.hexdigest()
+
+
+def _cache_path(path, cache_dir):
+    return Path(cache_dir) / f"{Path(path).stem}.{source_fingerprint(path)[:20]}.ipynb"
+
+
+def execute_notebook(path, timeout=300, cache_dir=None, refresh=False):
     """Execute a notebook in its own folder with a fresh kernel and return it with outputs.
 
     Parameters
@@ -82,6 +125,12 @@ def execute_notebook(path, timeout=300):
     path : path-like
     timeout : float
         Seconds allowed per cell.
+    cache_dir : path-like, optional
+        Where executed notebooks are kept, keyed by :func:`source_fingerprint`. A notebook whose
+        fingerprint is already there is not run again (the test of the chapters fills this cache,
+        so ``course build`` after ``make test`` only renders).
+    refresh : bool
+        Execute even when the cache has the notebook (the result still replaces the cache entry).
 
     Returns
     -------
@@ -90,13 +139,25 @@ def execute_notebook(path, timeout=300):
     from nbclient import NotebookClient
 
     path = Path(path)
+    cached = _cache_path(path, cache_dir) if cache_dir else None
+    if cached is not None and cached.exists() and not refresh:
+        return nbformat.read(cached, as_version=4)
     nb = nbformat.read(path, as_version=4)
     # The kernel inherits this; the inline backend turns figures into the image outputs the page shows.
     os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
     # The kernel's start-up warnings (e.g. about its loopback transport) would drown the progress bar.
     NotebookClient(nb, timeout=timeout, kernel_name="python3", extra_arguments=["--IPKernelApp.log_level=ERROR"],
                    resources={"metadata": {"path": str(path.parent)}}).execute()
+    if cached is not None and not _has_error(nb):
+        cached.parent.mkdir(parents=True, exist_ok=True)
+        tmp = cached.with_suffix(".tmp")
+        nbformat.write(nb, tmp)
+        os.replace(tmp, cached)  # atomic: a half-written cache entry is never read
     return nb
+
+
+def _has_error(nb):
+    return any(o.get("output_type") == "error" for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []))
 
 
 def _latex_to_mathml(latex, display):
@@ -163,8 +224,8 @@ def render_chapter(nb, nav_html=""):
     return header + body
 
 
-def _execute_and_render(path, index_name, prev_page, next_page, out_dir, execute):
-    nb = execute_notebook(path) if execute else nbformat.read(path, as_version=4)
+def _execute_and_render(path, index_name, prev_page, next_page, out_dir, execute, cache_dir):
+    nb = execute_notebook(path, cache_dir=cache_dir) if execute else nbformat.read(path, as_version=4)
     links = [f'<a href="{index_name}">Contents</a>']
     if prev_page:
         links.append(f'<a href="{prev_page}">&larr; Previous</a>')
@@ -175,7 +236,7 @@ def _execute_and_render(path, index_name, prev_page, next_page, out_dir, execute
     return path.stem, chapter_title(nb, path.stem), page
 
 
-def build_site(out_dir=None, chapters_dir=None, execute=True, jobs=2, progress=None):
+def build_site(out_dir=None, chapters_dir=None, execute=True, jobs=2, progress=None, cache_dir=CACHE_DIR):
     """Execute every chapter and write ``index.html`` plus one page per chapter.
 
     Parameters
@@ -190,6 +251,8 @@ def build_site(out_dir=None, chapters_dir=None, execute=True, jobs=2, progress=N
         Chapters executed at once (each in its own kernel process).
     progress : callable, optional
         Called with the chapter name after each page is written.
+    cache_dir : path-like or None
+        Reuse executed notebooks whose sources have not changed (see :func:`execute_notebook`).
 
     Returns
     -------
@@ -204,7 +267,7 @@ def build_site(out_dir=None, chapters_dir=None, execute=True, jobs=2, progress=N
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
         futures = {
             pool.submit(_execute_and_render, p, "index.html", pages[i - 1] if i else None,
-                        pages[i + 1] if i + 1 < len(pages) else None, out, execute): p
+                        pages[i + 1] if i + 1 < len(pages) else None, out, execute, cache_dir): p
             for i, p in enumerate(paths)
         }
         for fut in concurrent.futures.as_completed(futures):

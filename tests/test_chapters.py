@@ -1,20 +1,16 @@
-"""Every chapter notebook executes top to bottom, headless, without an error output."""
-from pathlib import Path
-
-import nbformat
+"""Every chapter notebook executes top to bottom, headless, without an error output, and draws."""
 import pytest
-from nbclient import NotebookClient
 
-CHAPTERS = sorted((Path(__file__).resolve().parents[1] / "chapters").glob("*.ipynb"))
+from course.site import CACHE_DIR, chapter_paths, execute_notebook
+
+CHAPTERS = chapter_paths()
 
 
 @pytest.mark.parametrize("path", CHAPTERS, ids=[p.stem for p in CHAPTERS])
-def test_chapter_executes(path, tmp_path, monkeypatch):
-    # The inline backend turns figures into image outputs, which the test looks for.
-    monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+def test_chapter_executes(path, monkeypatch):
     monkeypatch.setenv("COURSE_FAST", "1")  # chapters may shorten long sweeps under test
-    nb = nbformat.read(path, as_version=4)
-    NotebookClient(nb, timeout=120, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}).execute()
+    # Always a fresh run; a clean result is kept in the build cache, so the demo's site build reuses it.
+    nb = execute_notebook(path, timeout=180, cache_dir=CACHE_DIR, refresh=True)
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []) if o.output_type == "error"]
     assert not errors, f"{path.name}: {errors[0]['ename']}: {errors[0]['evalue']}"
     figures = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])

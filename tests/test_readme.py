@@ -7,6 +7,7 @@ test must exist and name the command.
 """
 from __future__ import annotations
 
+import csv
 import os
 import re
 import shlex
@@ -23,10 +24,8 @@ README = ROOT / "README.md"
 #: command -> (test file that runs it, text that test must contain)
 RUN_ELSEWHERE = {
     "make test": (".ci/run", "make test"),
-    "make demo": ("tests/test_demo.py", "course demo"),
     ".venv/bin/jupyter lab": ("tests/browser/test_jupyterlab.py", "jupyter"),
     ".venv/bin/course check": ("tests/test_course_check.py", "check_lab"),
-    ".venv/bin/course build": ("tests/test_demo.py", "course demo"),
     ".venv/bin/course sim roger": ("tests/test_readme.py", "test_simulator_window_starts"),
 }
 
@@ -58,11 +57,14 @@ def scratch_kit(tmp_path_factory):
     ignore = shutil.ignore_patterns(".venv", "build", "dist", ".git", "__pycache__", "*.egg-info", ".pytest_cache")
     shutil.copytree(ROOT, dest, ignore=ignore)
     (dest / ".venv").symlink_to(ROOT / ".venv")
+    # Chapters executed by tests/test_chapters.py (same sources, COURSE_FAST=1) are reused by the site build.
+    if (ROOT / "build" / "executed").is_dir():
+        shutil.copytree(ROOT / "build" / "executed", dest / "build" / "executed")
     return dest
 
 
 def _run(command, cwd, timeout=600, env_extra=None):
-    env = dict(os.environ, MPLBACKEND="Agg", SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy",
+    env = dict(os.environ, MPLBACKEND="Agg", SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy", COURSE_FAST="1",
                **(env_extra or {}))
     # The scratch copy imports its own sources: point Python at them before the editable install.
     env["PYTHONPATH"] = str(cwd)
@@ -72,7 +74,7 @@ def _run(command, cwd, timeout=600, env_extra=None):
 def test_readme_commands_work_as_written(scratch_kit):
     from course.sample_class import write_sample_class
 
-    ran = []
+    ran, demo_stdout = [], []
     for command in readme_commands():
         if command in RUN_ELSEWHERE:
             continue
@@ -85,12 +87,39 @@ def test_readme_commands_work_as_written(scratch_kit):
             # would re-point the kit's editable install at a temporary folder. Refuse instead.
             fresh = _run(command.replace("make ", "make -q ", 1), scratch_kit)
             assert fresh.returncode == 0, f"{command!r} would rebuild the shared environment; run it in the kit first"
-        done = _run(command, scratch_kit)
+        done = _run(command, scratch_kit, timeout=1800)
+        if command == "make demo":
+            demo_stdout.append(done.stdout)
         assert done.returncode == 0, f"README command failed: {command}\n{done.stdout[-2000:]}\n{done.stderr[-2000:]}"
         ran.append(command)
     assert any("course release" in c for c in ran) and any("course grade" in c for c in ran)
+    assert "make demo" in ran
     grades = scratch_kit / "build" / "grades" / "lab1" / "grades.csv"
     assert grades.exists() and grades.read_text(encoding="utf-8").count("\n") >= 9
+    assert (scratch_kit / "build" / "grades" / "lab1" / "export.csv").exists()
+    check_demo_outputs(scratch_kit, demo_stdout[0])
+
+
+def check_demo_outputs(kit, text, class_size=12):
+    """What `make demo` must leave behind and say: site, bundle, and per lab a sheet and feedback pages."""
+    out = kit / "build" / "demo"
+    labs = sorted(p.name for p in (kit / "solutions").glob("lab*"))
+    assert "Worked examples of the source documents" in text and "Gradebook summary" in text
+    site = kit / "build" / "site" / "index.html"
+    assert site.exists() and f"chapter site     : {site}" in text
+    assert (kit / "dist" / "student" / "labs").is_dir()
+    for lab in labs:
+        sheet = out / "grades" / lab / "grades.csv"
+        assert f"{lab} grade sheet : {sheet}" in text
+        rows = {r["student_id"]: r for r in csv.DictReader(open(sheet, encoding="utf-8"))}
+        assert len(rows) == class_size, f"{lab}: {len(rows)} rows"
+        full = rows["ada_full"]
+        assert float(full["score"]) == float(full["max_score"]) > 0, f"{lab}: the reference answers lost points"
+        assert float(rows["dmitri_untouched"]["score"]) == 0.0
+        assert rows["o'brien_empty"]["status"] != "graded" and float(rows["o'brien_empty"]["score"]) == 0.0
+        mistakes = [r for sid, r in rows.items() if sid.startswith("student_")]
+        assert mistakes and all(float(r["score"]) < float(r["max_score"]) for r in mistakes), f"{lab}: a mistake scored full"
+        assert len(list((out / "grades" / lab / "feedback").glob("*.html"))) == class_size
 
 
 def test_simulator_window_starts(scratch_kit):

@@ -39,3 +39,20 @@ def test_site_pages_are_offline_and_complete(two_chapters, tmp_path):
 def test_chapter_paths_are_sorted(two_chapters):
     names = [p.name for p in chapter_paths(two_chapters)]
     assert names == sorted(names) == ["01-first.ipynb", "02-second.ipynb"]
+
+
+def test_executed_chapters_are_reused_until_a_source_changes(tmp_path):
+    from course.site import execute_notebook
+
+    nb_path = tmp_path / "chapters" / "01-random.ipynb"
+    write_notebook(nb_path, [markdown("# Random"), code("import secrets\nprint(secrets.token_hex(8))")])
+    cache = tmp_path / "cache"
+
+    def printed():
+        nb = execute_notebook(nb_path, cache_dir=cache)
+        return nb.cells[1].outputs[0]["text"]
+
+    first = printed()
+    assert printed() == first  # same sources: read from the cache, not run again
+    write_notebook(nb_path, [markdown("# Random, edited"), code("import secrets\nprint(secrets.token_hex(8))")])
+    assert printed() != first  # the notebook changed: executed afresh
