@@ -179,10 +179,19 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
         snapshot = dict(ns)
         with _environment(root, lab, sol_path.parent):
             m_errors = runner.execute_cells([(len(sol_nb.cells), mutant.source)], ns, cell_timeout=cell_timeout)
-            results = _grade(module, ns, lab)
+            # the checks of the mutated function first; the others only if those miss it (a function
+            # that calls the mutated one may still expose it)
+            direct = framework.run_checks(module, runner.NamespaceStudent(ns), lab=lab, student_id="course-check",
+                                          function=mutant.mutates)
+            results = direct
+            if all(r["passed"] for r in direct):
+                others = [f for f in checks if mutant.mutates not in f.__check__.functions]
+                results = direct + [framework.run_check(f, runner.NamespaceStudent(ns), lab=lab,
+                                                        student_id="course-check") for f in others]
         ns.clear()
         ns.update(snapshot)
-        m_score = sum(r["points"] for r in results)
+        ran = {r["name"] for r in results}
+        m_score = sum(r["points"] for r in results) + sum(r["points"] for r in base if r["name"] not in ran)
         caught = [r["name"] for r in results if not r["passed"]]
         crashed = [r["name"] for r in results if r["status"] == "check error"]
         entry = {"name": mutant.name, "mutates": mutant.mutates, "summary": mutant.summary, "score": m_score,
