@@ -165,6 +165,14 @@ class LabServer:
             "PYTHONDONTWRITEBYTECODE": "1",
         })
         env.update(self.extra_env)
+        for attempt in range(3):  # another process may grab the free port before the server binds it
+            try:
+                return self._launch(env, timeout)
+            except BrowserTestError as exc:
+                if attempt == 2 or "already in use" not in str(exc):
+                    raise
+
+    def _launch(self, env, timeout):
         self.port = _free_loopback_port()
         cmd = [sys.executable, "-m", "jupyter", "lab", "--no-browser",
                "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={self.port}", "--ServerApp.port_retries=0",
@@ -192,7 +200,7 @@ class LabServer:
         try:
             wait_for(ready, timeout, "jupyter lab to answer on its port", interval=0.3)
         except BrowserTestError:
-            self.stop()
+            self.stop(keep_home=True)
             raise
         return self
 
@@ -202,7 +210,7 @@ class LabServer:
     def sessions(self):
         return self.api("GET", "sessions") or []
 
-    def stop(self, timeout=20):
+    def stop(self, timeout=20, keep_home=False):
         """Shut down kernels and the server; returns the pids that had to be killed (ideally none)."""
         killed = []
         if self.proc is None:
@@ -239,7 +247,7 @@ class LabServer:
             with suppress(psutil.Error):
                 p.kill()
                 killed.append(p.pid)
-        if self._home:
+        if self._home and not keep_home:
             shutil.rmtree(self._home, ignore_errors=True)
         self.proc = None
         return killed
