@@ -17,28 +17,7 @@ from course.models.two_link_arm import inverse_kinematics
 
 __all__ = ["pd_torque", "LookAndReach", "REFERENCE_PIECES"]
 
-
-def pd_torque(kp, kd, theta_ref, theta, theta_dot):
-    """The PD law ``tau = kp (theta_ref - theta) - kd theta_dot``, element by element.
-
-    Parameters
-    ----------
-    kp, kd, theta_ref, theta, theta_dot : float or array_like
-        Gains (N m/rad, N m s/rad), reference (rad), angle (rad) and rate (rad/s).
-
-    Returns
-    -------
-    float or numpy.ndarray
-        Torque in N m.
-
-    Examples
-    --------
-    >>> pd_torque(2.0, 0.5, 1.0, 0.25, 1.0)
-    1.0
-    """
-    return (np.asarray(kp, float) * (np.asarray(theta_ref, float) - np.asarray(theta, float))
-            - np.asarray(kd, float) * np.asarray(theta_dot, float)) if np.ndim(theta) else \
-        kp * (theta_ref - theta) - kd * theta_dot
+pd_torque = R.pd_torque          # the PD law is a model: written once, in course.models.roger
 
 
 def _arm_ik(x, y, elbow):

@@ -12,11 +12,12 @@ import numpy as np
 
 from autograder.framework import check, expect_close, expect_equal, expect_true, fail
 from course.models import roger as R
-from course.models.direct_drive import step_metrics
+from course.models.direct_drive import overshoot_for_damping, step_metrics
+from course.models.roger import pd_torque
 from course.models.two_link_arm import forward_kinematics, wrap_angle
 from sim import Simulation, run
 from sim.controllers import ComputedTorquePD
-from sim.reach import LookAndReach, pd_torque
+from sim.reach import LookAndReach
 from sim.roger import RogerScene
 
 LAB = "lab7"
@@ -365,7 +366,6 @@ def _check_metrics(student, rng, n):
         expect_close(got["omega_n"], wn, rtol=1e-9, what="natural frequency (rad/s)", inputs=inputs,
                      function="second_order_metrics", hint="qdd + kd qd + kp q = kp ref: compare with s^2 + 2 zeta wn s + wn^2.")
         expect_close(got["zeta"], zeta, rtol=1e-9, what="damping ratio", inputs=inputs, function="second_order_metrics")
-        from course.models.direct_drive import overshoot_for_damping
         expect_close(got["overshoot"], overshoot_for_damping(zeta), rtol=1e-9, atol=1e-9,
                      what="overshoot in percent of the step", inputs=inputs, function="second_order_metrics",
                      hint="100 exp(-pi zeta / sqrt(1 - zeta^2)) below critical damping, 0 from zeta = 1 on.")

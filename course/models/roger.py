@@ -19,7 +19,7 @@ __all__ = [
     "R_BASE", "R_BALL", "M_BALL", "WORLD", "DT",
     "STALL_TORQUE", "NO_LOAD_SPEED", "DOF_NAMES", "HOME", "REACH_ELBOW",
     "BACKGROUND", "BALL", "HAND",
-    "shoulder_position", "eye_position", "hand_positions", "motor_torque_limit", "motor_torque_limits",
+    "pd_torque", "shoulder_position", "eye_position", "hand_positions", "motor_torque_limit", "motor_torque_limits",
     "pinhole_interval", "eye_image", "ball_pixel_centre", "pixel_to_angle",
     "image_angle_error", "triangulate", "choose_arm", "reach_angles",
 ]
@@ -58,6 +58,30 @@ NO_LOAD_SPEED = (122.2, 122.2, 30.1, 50.3, 30.1, 50.3)
 
 # -- image labels ---------------------------------------------------------------------
 BACKGROUND, BALL, HAND = 0, 1, 2
+
+
+def pd_torque(kp, kd, theta_ref, theta, theta_dot):
+    """Roger's PD law ``tau = kp (theta_ref - theta) - kd theta_dot``, element by element.
+
+    Parameters
+    ----------
+    kp, kd, theta_ref, theta, theta_dot : float or array_like
+        Gains (N m/rad, N m s/rad), reference (rad), angle (rad) and rate (rad/s).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Torque in N m.
+
+    Examples
+    --------
+    >>> pd_torque(2.0, 0.5, 1.0, 0.25, 1.0)
+    1.0
+    """
+    if np.ndim(theta) == 0 and np.ndim(theta_ref) == 0:
+        return kp * (theta_ref - theta) - kd * theta_dot
+    return (np.asarray(kp, float) * (np.asarray(theta_ref, float) - np.asarray(theta, float))
+            - np.asarray(kd, float) * np.asarray(theta_dot, float))
 
 
 def shoulder_position(arm):

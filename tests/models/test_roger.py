@@ -82,3 +82,10 @@ def test_motor_torque_speed_line():
         expected = stall if w <= 0 else max(0.0, stall - stall / free * w)
         assert got == pytest.approx(expected)
         assert R.motor_torque_limit(0.5, w, stall, free) == pytest.approx(min(0.5, expected))
+
+
+def test_pd_torque_pulls_toward_the_reference_and_brakes_motion():
+    assert R.pd_torque(3.0, 0.0, 1.0, 0.0, 0.0) == pytest.approx(3.0)       # spring toward the reference
+    assert R.pd_torque(0.0, 0.5, 1.0, 1.0, 2.0) == pytest.approx(-1.0)      # damper against the motion
+    tau = R.pd_torque(np.array([1.0, 2.0]), np.array([0.1, 0.2]), np.zeros(2), np.ones(2), np.ones(2))
+    np.testing.assert_allclose(tau, [-1.1, -2.2])
