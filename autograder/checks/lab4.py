@@ -1,5 +1,4 @@
 """Checks of lab 4, "DC motor and gearbox": every expected value comes from course.models."""
-import math
 
 import control
 import numpy as np
@@ -224,7 +223,8 @@ def _check_gear(student, rng, function, cases):
         names = (f"{kind}_motor", f"{kind}_load", "eta")
         inputs = dict(zip(names, (motor, load, eta)))
         got = student.call(function, motor, load, eta)
-        expect_close(got, reference(motor, load, eta), rtol=1e-9, what=what, inputs=inputs, hint=hint)
+        # atol=0: the values are as small as 1e-6, where the default atol would hide a wrong answer
+        expect_close(got, reference(motor, load, eta), rtol=1e-9, atol=0, what=what, inputs=inputs, hint=hint)
 
 
 @check("reflected_inertia", points=1)
@@ -300,9 +300,11 @@ def _check_best_ratio(student, rng):
     expect_true(np.ndim(got) == 0, "return one number, the ratio eta = theta_L / theta_M",
                 what="gear ratio maximising load acceleration", inputs=inputs)
     got = float(np.real(got))
-    if got > 1.0 and math.isclose(1.0 / got, expected, rel_tol=1e-3):
-        fail("the value looks like the reduction n = 1/eta; return eta, with theta_L = eta theta_M (< 1 for a "
-             "reduction)", what="gear ratio maximising load acceleration", inputs=inputs)
+    if got > 1.0 and J_L > J_M:
+        # true of every load heavier than the rotor, so the message gives nothing away in a hidden check
+        fail("got a ratio above 1 (a speed-up); for a load heavier than the rotor the best ratio is a reduction. "
+             "Return eta = theta_L / theta_M, not the reduction n = 1/eta", what="gear ratio maximising load acceleration",
+             inputs=inputs)
     # 1e-4: a closed form passes easily, and so does a careful numerical maximisation
     expect_close(got, expected, rtol=1e-4, atol=0, what="gear ratio eta* maximising load acceleration", inputs=inputs,
                  hint="Differentiate the load acceleration with respect to eta and set it to zero.")
