@@ -299,3 +299,10 @@ def test_G_hidden(student, rng):
         w, V = np.linalg.eigh(Kd)
         Kd = V @ np.diag(w * np.geomspace(1e-3, 1.0, n)) @ V.T
         _check_G(student, Kd, P * rng.uniform(2.0, 5.0))
+    # P^T P strongest along Kd's weakest direction: the worst case for a G sized from the wrong eigenvalues
+    # (random draws only sometimes line the two up)
+    V, _ = np.linalg.qr(rng.normal(size=(2, 2)))
+    Kd = V @ np.diag([1e-3, 1.0]) @ V.T
+    U, _ = np.linalg.qr(rng.normal(size=(3, 2)))
+    P = U @ np.diag(rng.uniform(3.0, 6.0) * np.array([1.0, 1.0 / rng.uniform(3.0, 10.0)])) @ V.T
+    _check_G(student, Kd, P)
