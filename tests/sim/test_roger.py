@@ -120,3 +120,23 @@ def test_roger_runs_are_bit_identical():
     a, b = once(), once()
     assert np.array_equal(a.actual, b.actual) and np.array_equal(a.torque, b.torque)
     assert np.array_equal(a.probes["left_contact_force"], b.probes["left_contact_force"])
+
+
+_EPISODE = """
+import hashlib
+from sim import run
+from sim.reach import LookAndReach
+from sim.roger import RogerScene
+rec = run(RogerScene(ball=(0.75, -0.4)), LookAndReach(), 0.6, control_period=5)
+print(hashlib.sha256(rec.actual.tobytes() + rec.torque.tobytes()).hexdigest())
+"""
+
+
+def test_roger_runs_are_bit_identical_across_processes():
+    import subprocess
+    import sys
+    here = {}
+    exec(_EPISODE.replace("print(", "here['digest'] = ("), {"here": here})
+    out = subprocess.run([sys.executable, "-c", _EPISODE], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == here["digest"]
