@@ -182,7 +182,8 @@ class Recorder:
                 unit = "N m" if unit == "rad" else "N"
             if quantity == "velocity":
                 unit = f"{unit}/s"
-            ax.set_ylabel(f"{quantity} [{unit}]")
+            label = {"actual": "position", "velocity": "rate"}.get(quantity, quantity)
+            ax.set_ylabel(f"{label} [{unit}]")
         for te, text in self.events:
             ax.axvline(te, color="grey", lw=0.8, ls=":")
         ax.set_xlabel("time [s]")

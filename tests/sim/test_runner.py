@@ -61,7 +61,7 @@ def test_recorder_csv_and_plot(tmp_path):
     assert lines[0] == "time_s,theta_reference_rad,theta_actual_rad,theta_error_rad,theta_torque_N m"
     assert len(lines) == 11
     ax = rec.plot("actual")
-    assert ax.get_xlabel() == "time [s]" and ax.get_ylabel() == "actual [rad]" and ax.get_title()
+    assert ax.get_xlabel() == "time [s]" and ax.get_ylabel() == "position [rad]" and ax.get_title()
     assert rec.plot("torque").get_ylabel() == "torque [N m]"
     with pytest.raises(KeyError, match="no DOF"):
         rec.column("elbow")
