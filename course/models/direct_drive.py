@@ -59,7 +59,13 @@ class StepMetrics:
     final_value: float
 
     def as_dict(self):
-        """Return the metrics as a plain ``dict`` (what the labs return)."""
+        """Return the metrics as a plain ``dict`` (what the labs return).
+
+        Examples
+        --------
+        >>> sorted(StepMetrics(1.0, 0.0, 2.0, 3.0, 1.0).as_dict())
+        ['final_value', 'overshoot', 'peak_time', 'rise_time', 'settling_time']
+        """
         return dataclasses.asdict(self)
 
 
@@ -259,7 +265,13 @@ class DirectDriveArm:
         return _cl.closed_loop(self.open_loop(), 1)
 
     def characteristic_polynomial(self):
-        """Return ``[1, a, K]``, the coefficients of ``s^2 + a s + K``."""
+        """Return ``[1, a, K]``, the coefficients of ``s^2 + a s + K``.
+
+        Examples
+        --------
+        >>> DirectDriveArm(2.0, 0.5, 1.0).characteristic_polynomial().tolist()
+        [1.0, 2.0, 4.0]
+        """
         return _cl.characteristic_polynomial(self.open_loop(), 1)
 
     def poles(self):

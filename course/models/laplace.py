@@ -214,7 +214,13 @@ class PartialFractionTerm:
 
     @property
     def expr(self):
-        """The term as a sympy expression in :data:`s`."""
+        """The term as a sympy expression in :data:`s`.
+
+        Examples
+        --------
+        >>> PartialFractionTerm(-1, 2, 3).expr
+        3/(s + 1)**2
+        """
         return self.coefficient / (s - self.pole) ** self.power
 
 
