@@ -364,7 +364,9 @@ for (let i = 0; i < nb.widgets.length; i++) {
       c.dom_images = Array.from(area.querySelectorAll('img'))
         .filter(img => img.complete && img.naturalWidth > 0 && img.naturalHeight > 0).length
         + area.querySelectorAll('.jp-RenderedSVG svg').length;
-      c.dom_widgets = area.querySelectorAll('.jp-OutputArea-output .jupyter-widgets:not(.jupyter-widgets .jupyter-widgets)').length;
+      // top-level widget views only (a VBox of sliders counts once)
+      c.dom_widgets = area.querySelectorAll(
+        '.jp-OutputArea-output .jupyter-widgets:not(.jupyter-widgets .jupyter-widgets)').length;
       c.dom_sliders = area.querySelectorAll('.widget-slider, .jupyter-widget-slider, input[type=range]').length;
       c.dom_canvases = Array.from(area.querySelectorAll('canvas'))
         .filter(cv => cv.width > 0 && cv.height > 0).length;
@@ -661,7 +663,7 @@ class NotebookPage:
                  f"cell {index} of {self.path} to show the pasted source")
 
     def run_cell(self, index, timeout=120):
-        """Select cell ``index`` and run it with Run > Run Selected Cell and Do not Advance; wait for it and the kernel."""
+        """Select cell ``index``, run it with Run > Run Selected Cell and Do not Advance, wait for it and the kernel."""
         from selenium.webdriver.common.by import By
 
         cell = self.cell_element(index)

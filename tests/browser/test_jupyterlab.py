@@ -257,7 +257,8 @@ def test_chromium_and_chromedriver_are_installed():
 
 
 def test_harness_sees_figure_slider_text_and_edits(browser, lab_server):
-    body = "def double(x):\n    # pasted, so the indentation must survive as is\n    if x:\n        return 2 * x\n    return 0"
+    body = ("def double(x):\n    # pasted, so the indentation must survive as is\n"
+            "    if x:\n        return 2 * x\n    return 0")
     with opened(browser, lab_server, "fixtures/good.ipynb") as page:
         run = page.wait_rendered(page.run_all_from_menu())
         assert_ran_cleanly(run)
@@ -452,8 +453,7 @@ for (let y = 0; y < h; y += Math.max(1, Math.floor(h / 60)))
   for (let x = 0; x < w; x += Math.max(1, Math.floor(w / 60))) {
     const k = 4 * (y * w + x); seen.add(px[k] + ',' + px[k + 1] + ',' + px[k + 2]);
   }
-return {found: cands.length, colours: seen.size, tag: src.tagName, width: w, height: h,
-        digest: Array.from(px.slice(0, 4 * w * Math.min(h, 400))).reduce((a, v, i) => (a + v * (i % 251 + 1)) % 1000000007, 0)};
+return {found: cands.length, colours: seen.size, tag: src.tagName, width: w, height: h};
 """
 
 
