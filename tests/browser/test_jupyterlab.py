@@ -44,6 +44,7 @@ pytestmark = pytest.mark.browser
 REPO = Path(__file__).resolve().parents[2]
 ARTIFACTS = REPO / "build" / "artifacts"
 SHOTS = ARTIFACTS / "browser"
+SUMMARY = []  # one line per notebook, written to SHOTS/summary.txt when the server stops
 
 
 def _notebooks(pattern):
@@ -138,9 +139,11 @@ def headless(request, lab_root):
 @pytest.fixture(scope="module")
 def lab_server(lab_root, headless):
     _require_browser()
-    (SHOTS / "summary.txt").unlink(missing_ok=True)
+    SUMMARY.clear()
     server = LabServer(lab_root, ARTIFACTS / "browser" / "jupyter-server.log", env={"COURSE_FAST": "1"}).start()
     yield server
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    (SHOTS / "summary.txt").write_text("\n".join(SUMMARY) + "\n")
     leftovers = server.stop()
     assert not leftovers, f"processes outlived the JupyterLab shutdown and had to be killed: {leftovers}"
 
@@ -228,9 +231,7 @@ def record(rel, run, seconds):
     line = (f"{rel}: {len(cells)} code cells, {run.dom_images()} images, "
             f"{sum(c['dom_widgets'] for c in cells)} widgets, {sum(c['dom_sliders'] for c in cells)} sliders, "
             f"{len(run.errors())} errors, {seconds:.1f} s open+run+close")
-    SHOTS.mkdir(parents=True, exist_ok=True)
-    with open(SHOTS / "summary.txt", "a") as fh:
-        fh.write(line + "\n")
+    SUMMARY.append(line)
     print(line)
 
 
@@ -273,6 +274,7 @@ def test_harness_sees_figure_slider_text_and_edits(browser, lab_server):
         page.run_cell(3)
         after = page.run_cell(4)
         assert after["outputs"] and after["outputs"][0]["text"].strip() == "6", after
+        page.screenshot("fixtures__good.png")
 
 
 def test_harness_reports_an_error_and_the_cells_it_stopped(browser, lab_server):
