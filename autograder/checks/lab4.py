@@ -64,7 +64,7 @@ def _frequencies(expected):
     return np.geomspace(0.1 * min(mags), 10 * max(mags), 7)
 
 
-def _check_motor_tfs(student, constants):
+def _check_motor_tfs(student, constants, hidden=False):
     inputs = dict(constants)
     got = student.call("motor_transfer_functions", *[constants[k] for k in ("R", "L", "Kt", "J", "B")])
     if not (isinstance(got, (tuple, list)) and len(got) == 2):
@@ -75,12 +75,15 @@ def _check_motor_tfs(student, constants):
     _expect_siso_tf(position, "voltage-to-position transfer function", inputs)
     w = _frequencies(motor.speed_tf())
     s = 1j * w
+    # the frequencies are placed around the expected poles, so a hidden check does not list them
+    at = ("at 7 frequencies spanning the motor's poles" if hidden
+          else f"at s = j w for w = {np.array2string(w, precision=3)} rad/s")
     # steady state first: the speed per volt the motor settles at
     expect_close(_evaluate(speed, 1e-12 * min(w)), float(motor.speed_tf().dcgain()), rtol=1e-5,
                  what="steady-state speed per volt of speed_tf, W(0)/V(0) in (rad/s)/V", inputs=inputs,
                  hint="In steady state the back-emf Kb w opposes the supply and the friction B w loads the rotor.")
     expect_close(_evaluate(speed, s), motor.speed_tf()(s), rtol=1e-6, atol=0,
-                 what=f"speed_tf evaluated at s = j w for w = {np.array2string(w, precision=3)} rad/s", inputs=inputs,
+                 what=f"speed_tf evaluated {at}", inputs=inputs,
                  hint="Eliminate I between V = (L s + R) I + Kb W and (J s + B) W = Kt I, with Kb = Kt.")
     low = _evaluate(position, 1j * 1e-6 * min(w))
     expect_true(np.isfinite(low) and abs(low) > 1e3 * abs(float(motor.speed_tf().dcgain())),
@@ -88,7 +91,7 @@ def _check_motor_tfs(student, constants):
                 "(its gain grows without bound as s -> 0)", what="voltage-to-position transfer function",
                 inputs=inputs)
     expect_close(_evaluate(position, s), motor.position_tf()(s), rtol=1e-6, atol=0,
-                 what=f"position_tf evaluated at s = j w for w = {np.array2string(w, precision=3)} rad/s", inputs=inputs,
+                 what=f"position_tf evaluated {at}", inputs=inputs,
                  hint="Theta(s) = W(s) / s.")
 
 
@@ -100,8 +103,8 @@ def test_motor_tfs_public(student, rng):
 @check("motor_transfer_functions", points=2, hidden=True)
 def test_motor_tfs_hidden(student, rng):
     for _ in range(2):
-        _check_motor_tfs(student, _motor_constants(rng))
-    _check_motor_tfs(student, _motor_constants(rng, inductance=False))   # L = 0: a first-order speed model
+        _check_motor_tfs(student, _motor_constants(rng), hidden=True)
+    _check_motor_tfs(student, _motor_constants(rng, inductance=False), hidden=True)   # L = 0: a first-order speed model
 
 
 # ---------------------------------------------------------------------------------------------
