@@ -278,13 +278,20 @@ def test_harness_sees_figure_slider_text_and_edits(browser, lab_server):
 
 
 def test_harness_reports_an_error_and_the_cells_it_stopped(browser, lab_server):
-    run = run_notebook(browser, lab_server, "fixtures/broken.ipynb")
-    errors = run.errors()
-    assert [i for i, _, _ in errors] == [1], errors
-    assert "ValueError: fixture failure on purpose" in errors[0][2]
-    assert [i for i, _ in run.not_executed()] == [2]  # Run All stops at the failing cell
+    rel = "fixtures/broken.ipynb"
+    failure_shot = SHOTS / "FAILED-fixtures__broken.png"
+    failure_shot.unlink(missing_ok=True)
     with pytest.raises(AssertionError, match="fixture failure on purpose"):
-        assert_ran_cleanly(run)
+        with opened(browser, lab_server, rel) as page:
+            run = page.run_all_from_menu()
+            errors = run.errors()
+            assert [i for i, _, _ in errors] == [1], errors
+            assert "ValueError: fixture failure on purpose" in errors[0][2]
+            assert [i for i, _ in run.not_executed()] == [2]  # Run All stops at the failing cell
+            assert_ran_cleanly(run)  # must raise, and the failure must leave a screenshot
+    assert failure_shot.exists(), "a failing notebook left no screenshot"
+    failure_shot.unlink()  # a deliberate failure: keep FAILED-* for real ones
+    assert not [s for s in lab_server.sessions() if s.get("path") == rel], "the failing notebook's kernel lives on"
 
 
 # --------------------------------------------------------------------------------------------------------
