@@ -276,13 +276,14 @@ def _check_G(student, Kd, P):
     expect_true(bool(np.allclose(G, G.T, rtol=1e-9, atol=1e-12)), "G must be symmetric", what="G", inputs=inputs,
                 function="cascade_G")
     eg = np.linalg.eigvalsh((G + G.T) / 2)
-    expect_true(bool(eg.min() > 0), "G must be positive definite (all eigenvalues > 0)", what="G", inputs=inputs,
-                function="cascade_G")
+    expect_true(bool(eg.min() > 0), f"G must be positive definite (all eigenvalues > 0); yours has eigenvalues "
+                f"{np.array2string(eg, precision=4)}", what="G", inputs=inputs, function="cascade_G")
     ok, margins = tf.schur_condition(Kd, P, G)
     scale = np.linalg.eigvalsh(Kd).min()
     expect_true(bool(ok and margins["schur"] > 1e-6 * scale),
                 "with your G the Schur complement Kd_imp - P^T G^-1 P / 4 must be positive definite, with a margin "
-                "(not just on the boundary)", what="G", inputs=inputs, function="cascade_G")
+                f"(not just on the boundary); with yours its smallest eigenvalue is {margins['schur']:.4g}",
+                what="G", inputs=inputs, function="cascade_G")
 
 
 @check("cascade_G", points=1)
