@@ -88,7 +88,8 @@ def _check_motor_tfs(student, constants, hidden=False):
     low = _evaluate(position, 1j * 1e-6 * min(w))
     expect_true(np.isfinite(low) and abs(low) > 1e3 * abs(float(motor.speed_tf().dcgain())),
                 "the angle must integrate the speed, so position_tf needs a pole at s = 0 "
-                "(its gain grows without bound as s -> 0)", what="voltage-to-position transfer function",
+                f"(its gain grows without bound as s -> 0); yours has |G(j w)| = {abs(low):.4g} at w = "
+                f"{1e-6 * min(w):.3g} rad/s", what="voltage-to-position transfer function",
                 inputs=inputs)
     expect_close(_evaluate(position, s), motor.position_tf()(s), rtol=1e-6, atol=0,
                  what=f"position_tf evaluated {at}", inputs=inputs,

@@ -144,8 +144,8 @@ def _check_tendon_forces(student, tau, P, pretension):
     expect_close(P.T @ arr, tau, rtol=1e-6, atol=1e-9, what="joint torques P^T f produced by your tendon forces",
                  inputs=inputs, function="tendon_forces",
                  hint="The part that makes the torque is pinv(P^T) tau; the pretension must lie in the null space of P^T.")
-    expect_true(bool(arr.min() >= -1e-9), "a tendon cannot push: every force must be >= 0", what="tendon forces",
-                inputs=inputs, function="tendon_forces")
+    expect_true(bool(arr.min() >= -1e-9), f"a tendon cannot push: every force must be >= 0, yours include "
+                f"{arr.min():.4g} N", what="tendon forces", inputs=inputs, function="tendon_forces")
     expect_close(arr, tf.tendon_forces(tau, P, pretension), rtol=1e-6, atol=1e-9,
                  what="tendon forces in N (pseudo-inverse part plus alpha h, h > 0 with P^T h = 0 and min(h) = 1, "
                       "alpha = the pretension unless a tendon would go below 0)",

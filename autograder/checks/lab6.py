@@ -201,9 +201,10 @@ def _check_lqr(student, params, Q, R):
     got = student.call("lqr_gains", params, Q, R)
     K = _as_vector(got, 4, "LQR gains K", inputs)
     plant = _plant(params)
-    expect_true(np.all(plant.closed_loop_poles(K).real < 0),
+    worst = float(plant.closed_loop_poles(K).real.max())
+    expect_true(worst < 0,
                 "the LQR loop A - B K must be stable, but with your gains some poles have a positive real part "
-                "(is the sign of u = -K x right?)", what="LQR gains", inputs=inputs)
+                f"(the largest is {worst:.4g} 1/s; is the sign of u = -K x right?)", what="LQR gains", inputs=inputs)
     expected = plant.lqr_gains(Q, R)
     expect_close(K, expected, what="LQR gains K = R^-1 B^T S of u = -K x", inputs=inputs, **_gains_tol(expected),
                  hint="S solves S A + A^T S - S B R^-1 B^T S + Q = 0 (scipy.linalg.solve_continuous_are(A, B, Q, R)).")
