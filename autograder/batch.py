@@ -18,7 +18,6 @@ import sys
 import tempfile
 import threading
 import time
-from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from pathlib import Path
 
 __all__ = ["list_submissions", "grade_batch", "write_atomic", "render_feedback", "write_grades_csv",
@@ -299,6 +298,18 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
     skipped = len(subs) - len(todo)
     if skipped:
         log(f"resuming: {skipped} of {len(subs)} submissions already graded")
+    def load(path):
+        if path is None:
+            return None
+        try:
+            return _read_capped(path, int(limits.max_notebook_mb * (1 << 20)))
+        except OSError:
+            return b""
+
+    workers = []
+    if grader is not None and grader.jobs > 1:
+        # one grading process per job, all sharing the zygote: the checks run on every core
+        workers = _fork_workers(grader, lab, root, limits, load)
     # derived files of results written before an interruption; the gradebook (slow to open) is
     # brought up to date in the background while the zygote imports its libraries
     write_grades_csv(out, results)
@@ -322,36 +333,110 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
             if bar is not None:
                 bar.update(1)
 
-    def load(path):
-        if path is None:
-            return None
-        try:
-            return _read_capped(path, int(limits.max_notebook_mb * (1 << 20)))
-        except OSError:
-            return b""
-
+    lost = []
     if todo:
         if scheduler:
             _run_dask(scheduler, lab, root, todo, load, record, limits, use_bwrap, jobs)
+        elif workers:
+            lost = _dispatch(workers, todo, record)
         else:
             with grader:
-                with ThreadPoolExecutor(max_workers=grader.jobs) as pool:
-                    pending = set()
-                    it = iter(todo)
-                    # keep only a few submissions in flight so memory stays flat for large classes
-                    for sid, path in it:
-                        pending.add(pool.submit(lambda s=sid, p=path: record(grader.grade(s, load(p), _name(p)))))
-                        if len(pending) >= 2 * grader.jobs:
-                            done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                            for f in done:
-                                f.result()
-                    for f in pending:
-                        f.result()
+                for sid, path in todo:
+                    record(grader.grade(sid, load(path), _name(path)))
+    if grader is not None:
+        grader.close()
     if bar is not None:
         bar.close()
     gb_thread.join()
     _finish_derived(out, lab, results, cells_spec, new)
-    return {"graded": len(new), "skipped": skipped, "results": results}
+    if lost:
+        log(f"{len(lost)} submission(s) were not graded because a grading process died; run again to grade them")
+    return {"graded": len(new), "skipped": skipped, "results": results, "lost": lost}
+
+
+def _fork_workers(grader, lab, root, limits, load):
+    """Fork ``grader.jobs`` grading processes that share ``grader``'s zygote; return ``[(pid, conn)]``."""
+    from multiprocessing import Pipe
+
+    from autograder.grading import Grader
+    from autograder.sandbox import PR_SET_PDEATHSIG, _prctl
+
+    grader.sandbox.wait_ready()  # the zygote's hello must be read once, here, not by every worker
+    workers = []
+    for i in range(grader.jobs):
+        parent_conn, child_conn = Pipe()
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:
+            code = 0
+            try:
+                _prctl(PR_SET_PDEATHSIG, 9)
+                parent_conn.close()
+                for _, other in workers:
+                    other.close()
+                worker = Grader(lab, root, jobs=1, limits=limits, sandbox=grader.sandbox, slot_base=i)
+                while True:
+                    try:
+                        task = child_conn.recv()
+                    except (EOFError, OSError):
+                        break
+                    if task is None:
+                        break
+                    sid, path = task
+                    child_conn.send(worker.grade(sid, load(path), _name(path)))
+            except BaseException:
+                code = 1
+            finally:
+                os._exit(code)
+        child_conn.close()
+        workers.append((pid, parent_conn))
+    return workers
+
+
+def _dispatch(workers, todo, record):
+    """Feed submissions to the worker processes; return the ids left ungraded (a worker died)."""
+    import queue as _queue
+
+    tasks = _queue.Queue()
+    for item in todo:
+        tasks.put(item)
+    lost = []
+    lost_lock = threading.Lock()
+
+    def drive(conn):
+        while True:
+            try:
+                sid, path = tasks.get_nowait()
+            except _queue.Empty:
+                break
+            try:
+                conn.send((sid, path))
+                result = conn.recv()
+            except (EOFError, OSError):
+                with lost_lock:
+                    lost.append(sid)
+                return
+            record(result)
+        try:
+            conn.send(None)
+        except OSError:
+            pass
+
+    threads = [threading.Thread(target=drive, args=(conn,), daemon=True) for _, conn in workers]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for pid, conn in workers:
+        conn.close()
+        try:
+            os.waitpid(pid, 0)
+        except ChildProcessError:
+            pass
+    while not tasks.empty():
+        lost.append(tasks.get_nowait()[0])
+    return lost
 
 
 def _name(path):

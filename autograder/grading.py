@@ -123,7 +123,8 @@ class Grader:
         Extra folders that must not be visible inside the sandbox (submissions, output).
     """
 
-    def __init__(self, lab, root=None, *, jobs=None, limits=None, use_bwrap=None, hide=()):
+    def __init__(self, lab, root=None, *, jobs=None, limits=None, use_bwrap=None, hide=(), sandbox=None,
+                 slot_base=0):
         self.lab = lab
         self.root = Path(root or runner.course_root()).resolve()
         self.module = runner.load_checks(lab, self.root)
@@ -132,15 +133,17 @@ class Grader:
         self.jobs = max(1, int(jobs or os.cpu_count() or 1))
         hide = [self.root / "solutions", self.root / "autograder" / "checks", self.root / "autograder" / "mutants",
                 self.root / ".git", self.root / "gradebook.db"] + [Path(h) for h in hide]
-        self.sandbox = Sandbox(labs_dir=self.root / "labs" / lab, hide=hide, use_bwrap=use_bwrap)
+        self._owns_sandbox = sandbox is None
+        self.sandbox = sandbox or Sandbox(labs_dir=self.root / "labs" / lab, hide=hide, use_bwrap=use_bwrap)
         import scipy.optimize  # noqa: F401  (used by expect_close(sort="complex"); import while the zygote starts)
         self._slots = queue.Queue()
         for i in range(self.jobs):
-            self._slots.put(i)
+            self._slots.put(slot_base + i)
         self._restart_lock = threading.Lock()
 
     def close(self):
-        self.sandbox.close()
+        if self._owns_sandbox:
+            self.sandbox.close()
 
     def __enter__(self):
         return self
@@ -161,8 +164,9 @@ class Grader:
             self._ensure_sandbox()
             return self._grade(slot, str(student_id), notebook_bytes, notebook_name)
         except Exception as exc:  # the grader's own failure: say so, never lose the batch
-            return self._record(student_id, notebook_name, [], [], time.perf_counter(), {},
-                                fatal={"status": "error", "message": f"internal grader error: {type(exc).__name__}: {exc}"})
+            why = f"internal grader error: {type(exc).__name__}: {exc}"
+            return self._record(student_id, notebook_name, self._not_run(why), [], time.perf_counter(), {},
+                                fatal={"status": "error", "message": why})
         finally:
             self._slots.put(slot)
 

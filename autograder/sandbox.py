@@ -224,6 +224,7 @@ class Sandbox:
                                      env=env, start_new_session=True, close_fds=True)
         child.close()
         self._ctl = parent
+        self._owner = os.getpid()
         self._start_timeout = start_timeout
         self.features = None
         self.kind = "bwrap" if self.use_bwrap else "rlimits"
@@ -244,6 +245,12 @@ class Sandbox:
         self.features = hello.get("features", {})
 
     def alive(self):
+        if os.getpid() != self._owner:  # a forked grader worker: the zygote is not its child
+            try:
+                os.kill(self.proc.pid, 0)
+                return True
+            except OSError:
+                return False
         return self.proc.poll() is None
 
     def spawn(self, slot, limits):
@@ -253,7 +260,7 @@ class Sandbox:
         with self._lock:
             self.wait_ready()
             self._counter += 1
-            token = self._counter
+            token = f"{os.getpid()}-{self._counter}"  # unique across grader processes sharing this zygote
             req = {"op": "spawn", "token": token, "slot": int(slot), "limits": limits.to_dict(),
                    "labs_dir": str(self.labs_dir) if self.labs_dir else None}
             try:
@@ -275,6 +282,8 @@ class Sandbox:
             self._ctl.close()
         except OSError:
             pass
+        if os.getpid() != self._owner:
+            return
         try:
             self.proc.wait(timeout=5)
         except subprocess.TimeoutExpired:
@@ -427,6 +436,7 @@ def _prctl(option, arg):
 def zygote_main():
     """Entry point of the zygote: pre-import, then fork a monitor per spawn request."""
     ctl_fd, in_bwrap = int(sys.argv[1]), sys.argv[2] == "1"
+    _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)  # the grader died: so does the zygote (bwrap or not)
     ctl = socket.socket(fileno=ctl_fd)
     os.environ.setdefault("MPLBACKEND", "Agg")
     for name in PRELOAD:
@@ -510,6 +520,7 @@ def _reap(children, block=False):
 def _monitor(req, fds, ctl, in_bwrap):
     """Process A: new namespaces and a private /tmp, then fork the namespace's init."""
     ctl.close()
+    _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)  # the zygote died: so does this submission
     data_fd, status_fd = fds
     limits = Limits(**req["limits"])
     slot = int(req["slot"])
@@ -714,13 +725,17 @@ def _serve(sock, features):
         send_json(sock, {"op": "ready", "notebook_error": str(exc), "features": features})
         nb = None
     ns = runner.fresh_namespace()
+    me = os.getpid()
     if nb is not None:
         cells = [(i, s) for i, s in runner.student_cells(nb) if i not in skip]
         errors = []
         os.environ[runner.GRADING_FLAG] = "1"
+        me = os.getpid()
         for index, src in cells:
             send_json(sock, {"op": "cell", "index": index})
             errors += runner.execute_cells([(index, src)], ns, cell_timeout=cell_timeout)
+            if os.getpid() != me:  # a process the student forked must not go on as the server
+                os._exit(0)
         try:
             import matplotlib.pyplot as plt
 
@@ -742,6 +757,8 @@ def _serve(sock, features):
         except plain.PlainError:
             args, kwargs = [], {}
         status, value = runner.call_function(ns, name, args, kwargs, float(msg.get("timeout") or 10))
+        if os.getpid() != me:
+            os._exit(0)
         reply = {"op": "result", "status": status}
         if status == "ok":
             reply["value"] = value
