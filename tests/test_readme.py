@@ -85,7 +85,7 @@ def test_readme_commands_work_as_written(scratch_kit):
         if command.startswith("make "):
             # The copy shares the kit's environment: a make target that would reinstall it from the copy
             # would re-point the kit's editable install at a temporary folder. Refuse instead.
-            fresh = _run(command.replace("make ", "make -q ", 1), scratch_kit)
+            fresh = _run("make -q venv", scratch_kit)
             assert fresh.returncode == 0, f"{command!r} would rebuild the shared environment; run it in the kit first"
         done = _run(command, scratch_kit, timeout=1800)
         if command == "make demo":
