@@ -19,7 +19,7 @@ demo: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m course demo
 
 test: $(STAMP)
-	MPLBACKEND=Agg $(PY) -m pytest -q
+	MPLBACKEND=Agg $(PY) -m pytest -q -n 2 --dist loadfile
 
 check: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m course check
