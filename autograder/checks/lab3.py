@@ -24,11 +24,12 @@ def _count_without_split(roots, n):
     return n
 
 
-def _as_complex_vector(got, what, inputs):
+def _as_complex_vector(got, what, inputs, function):
     try:
         arr = np.asarray(got, dtype=complex).ravel()
     except (TypeError, ValueError):
-        fail(f"expected an array of complex roots, got {type(got).__name__}", what=what, inputs=inputs)
+        fail(f"expected an array of complex roots, got {type(got).__name__}", what=what, inputs=inputs,
+             function=function)
     return arr
 
 
@@ -42,7 +43,8 @@ def _check_roots(student, a, K, t0, n):
     expected = expected_all[:n]
     inputs = {"a": a, "K": K, "t0": t0, "n": n}
     what = "rightmost roots of s^2 + a s + K exp(-s t0)"
-    got = _as_complex_vector(student.call("rightmost_delay_roots", a, K, t0, n), what, inputs)
+    got = _as_complex_vector(student.call("rightmost_delay_roots", a, K, t0, n), what, inputs,
+                             "rightmost_delay_roots")
     if got.size != n:
         fail(f"expected {n} roots, got {got.size}", what=what, inputs=inputs, function="rightmost_delay_roots")
     scale = np.abs(got) ** 2 + abs(a) * np.abs(got) + K * np.abs(np.exp(-got * t0))
