@@ -1,0 +1,5 @@
+"""Make the corpus module importable by the hostile tests."""
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
