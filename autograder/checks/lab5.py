@@ -158,6 +158,8 @@ def test_tendon_forces_public(student, rng):
     _check_tendon_forces(student, np.array([rng.uniform(-0.05, 0.05)]), P, float(rng.uniform(10.0, 30.0)))
     P3 = _coupling(rng, "three")
     _check_tendon_forces(student, rng.uniform(-0.02, 0.02, 2), P3, float(rng.uniform(10.0, 30.0)))
+    # a torque the pretension alone cannot carry: alpha must be raised
+    _check_tendon_forces(student, np.array([-P[0, 0] * rng.uniform(60.0, 120.0)]), P, 10.0)
 
 
 @check("tendon_forces", points=2, hidden=True)
@@ -286,10 +288,23 @@ def _check_G(student, Kd, P):
                 what="G", inputs=inputs, function="cascade_G")
 
 
+def _aligned_G_inputs(rng):
+    """Two joints, three tendons, P^T P strongest along Kd's weakest direction.
+
+    The worst case for a G sized from the wrong eigenvalues (random draws only sometimes line the two up).
+    """
+    V, _ = np.linalg.qr(rng.normal(size=(2, 2)))
+    Kd = V @ np.diag([1e-3, 1.0]) @ V.T
+    U, _ = np.linalg.qr(rng.normal(size=(3, 2)))
+    P = U @ np.diag(rng.uniform(3.0, 6.0) * np.array([1.0, 1.0 / rng.uniform(3.0, 10.0)])) @ V.T
+    return Kd, P
+
+
 @check("cascade_G", points=1)
 def test_G_public(student, rng):
     Kd, P, _ = _cascade_inputs(rng, 1, 2)
     _check_G(student, Kd * 1e-3, P)   # a small damping needs a large G
+    _check_G(student, *_aligned_G_inputs(rng))
 
 
 @check("cascade_G", points=2, hidden=True)
@@ -300,10 +315,4 @@ def test_G_hidden(student, rng):
         w, V = np.linalg.eigh(Kd)
         Kd = V @ np.diag(w * np.geomspace(1e-3, 1.0, n)) @ V.T
         _check_G(student, Kd, P * rng.uniform(2.0, 5.0))
-    # P^T P strongest along Kd's weakest direction: the worst case for a G sized from the wrong eigenvalues
-    # (random draws only sometimes line the two up)
-    V, _ = np.linalg.qr(rng.normal(size=(2, 2)))
-    Kd = V @ np.diag([1e-3, 1.0]) @ V.T
-    U, _ = np.linalg.qr(rng.normal(size=(3, 2)))
-    P = U @ np.diag(rng.uniform(3.0, 6.0) * np.array([1.0, 1.0 / rng.uniform(3.0, 10.0)])) @ V.T
-    _check_G(student, Kd, P)
+    _check_G(student, *_aligned_G_inputs(rng))
