@@ -132,7 +132,24 @@ def animation_html(frames, bounds, title="", interval=40):
     str
         HTML made by ``FuncAnimation.to_jshtml``.
     """
-    return animate(frames, bounds, title, interval).to_jshtml(default_mode="once")
+    html = animate(frames, bounds, title, interval).to_jshtml(default_mode="once")
+    return _offline_player(html)
+
+
+# matplotlib's player draws its buttons with Font Awesome from a CDN; offline that is a failed request
+# and blank buttons, so the stylesheet is dropped and each icon becomes a plain character.
+_PLAYER_ICONS = {
+    "fa fa-minus": "\u2212", "fa fa-plus": "+", "fa fa-fast-backward": "\u23ee", "fa fa-step-backward": "\u23f4|",
+    "fa fa-play fa-flip-horizontal": "\u25c0", "fa fa-pause": "\u23f8", "fa fa-play": "\u25b6",
+    "fa fa-step-forward": "|\u23f5", "fa fa-fast-forward": "\u23ed",
+}
+
+
+def _offline_player(html):
+    import re
+
+    html = re.sub(r'<link rel="stylesheet"\s+href="https?://[^"]*font-awesome[^"]*">', "", html)
+    return re.sub(r'<i class="(fa [^"]+)"></i>', lambda m: _PLAYER_ICONS.get(m.group(1), "\u2022"), html)
 
 
 def snapshot(scene, path, title=None):

@@ -92,3 +92,18 @@ def test_window_reset_rebuilds_the_scene_and_q_quits():
     rec = run_window(make, default_controller, size=200, max_frames=50)
     assert len(built) == 2                 # built once at the start, once more on R
     assert len(rec) == 0                   # Q in the first frame: nothing simulated after the reset
+
+
+def test_inline_player_needs_no_network():
+    """The animation player must not fetch its icon font from a CDN (students may be offline)."""
+    import re
+
+    from sim.controllers import PD
+    from sim.draw import animation_html, capture
+    from sim.scenes import build
+
+    scene = build("direct_drive")
+    _, frames = capture(scene, PD([1.0], [0.1], [1.0]), seconds=0.08, every=40)
+    html = animation_html(frames, scene.bounds, title="two frames")
+    assert not re.search(r"(?:href|src)=\"https?://", html)
+    assert 'class="fa ' not in html and "\u25b6" in html
