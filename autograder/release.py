@@ -27,6 +27,8 @@ __all__ = ["lab_names", "generate_lab", "public_checks_source", "release", "buil
 # autograder modules a student needs for check() in a notebook (the sandbox and batch grader stay home)
 STUDENT_AUTOGRADER_FILES = ("__init__.py", "framework.py", "plain.py", "runner.py", "notebook.py", "pytest_plugin.py")
 BUNDLE_TOP_FILES = ("README.md", "pyproject.toml", "requirements.lock", "requirements.in")
+INSTRUCTOR_ONLY = ("course/nbgrader_config.py", "course/commands/release.py", "course/commands/grade.py",
+                   "course/commands/check.py")
 _IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints")
 
 
@@ -198,6 +200,10 @@ def build_student_bundle(root, dist, labs_dir=None):
     for name in ("chapters", "course", "sim"):
         if (root / name).is_dir():
             shutil.copytree(root / name, dist / name, ignore=_IGNORE)
+    for instructor_only in INSTRUCTOR_ONLY:  # grading and release tooling stays with the instructor
+        target = dist / instructor_only
+        if target.is_file():
+            target.unlink()
     if labs_dir.is_dir():
         shutil.copytree(labs_dir, dist / "labs", ignore=_IGNORE)
     for name in BUNDLE_TOP_FILES:

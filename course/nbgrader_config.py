@@ -16,7 +16,7 @@ c.CourseDirectory.release_directory = "labs"
 c.CourseDirectory.submitted_directory = "submitted"
 c.CourseDirectory.autograded_directory = "autograded"
 c.CourseDirectory.feedback_directory = "feedback"
-# Released stubs: the hint comment written before "### BEGIN SOLUTION" stays, the solution becomes this line.
+# Released stubs: the hint comment written just above a solution region stays; the region becomes this line.
 c.ClearSolutions.code_stub = {"python": 'raise NotImplementedError("not yet done: replace this line with your code")'}
 c.ClearSolutions.text_stub = "YOUR ANSWER HERE"
 # A grade cell calls the autograder, which bounds each student call itself; this is the outer bound.
