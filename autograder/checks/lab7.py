@@ -133,6 +133,15 @@ def _episode(pieces, gains, ball, seconds, reach=True):
     return ctrl, scene, simulation.recorder
 
 
+def _gain_text(gains):
+    """The gains as the student would write them (4 significant digits), for messages."""
+    return ", ".join(f"{part}: kp = {kp:.4g}, kd = {kd:.4g}" for part, (kp, kd) in gains.items())
+
+
+def _offset_text(offset):
+    return "not in view" if math.isinf(offset) else f"{offset:.2f} px from the image centre"
+
+
 def _pixel_offsets(scene):
     offsets = []
     for image in scene.sense(0.0).images:
@@ -306,9 +315,11 @@ def _check_foveation(student, rng):
     offsets = _pixel_offsets(scene)
     rates = scene.read()[1][:2]
     expect_true(max(offsets) <= 1.0 and max(abs(w) for w in rates) < 0.5,
-                f"after 1.5 s the ball's image is {offsets[0]:.2f} px (left eye) and {offsets[1]:.2f} px (right eye) "
-                f"from the image centre, eye rates {rates[0]:.3f} and {rates[1]:.3f} rad/s (wanted: within 1 px, "
-                "eyes at rest)", what=f"foveation in the simulator (ball at {ball} m, your eye gains {gains['eye']})",
+                f"after 1.5 s the ball's image is {_offset_text(offsets[0])} (left eye) and "
+                f"{_offset_text(offsets[1])} (right eye), eye rates {rates[0]:.3f} and {rates[1]:.3f} rad/s (wanted: "
+                "within 1 px of the centre, eyes at rest)",
+                what=(f"foveation in the simulator (ball at {ball} m, your gains ({_gain_text({'eye': gains['eye']})}); "
+                      "it also runs your pd_torque and eye_angle_error, so make their checks pass first)"),
                 function="controller_gains")
 
 
@@ -328,7 +339,8 @@ def _check_reach(student, rng, n, limit=4.0):
     for _ in range(n):
         ball = ball_position(rng)
         ctrl, scene, _ = _episode(pieces, gains, ball, limit, reach=True)
-        what = f"visually guided reach (ball at {ball} m, your gains {gains})"
+        what = (f"visually guided reach (ball at {ball} m, your gains ({_gain_text(gains)}); it runs all your pieces, "
+                "so make their own checks pass first)")
         if ctrl.phase == "look":
             fail(f"the eyes never settled on the ball within {limit:g} s (both image errors below 0.01 rad and "
                  "eye rates below 0.2 rad/s for 10 control periods), so Roger never reached",
