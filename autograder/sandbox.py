@@ -43,6 +43,7 @@ __all__ = ["Limits", "Sandbox", "Session", "ChildDied", "bwrap_path", "zygote_ma
 
 CLONE_NEWNS, CLONE_NEWUTS, CLONE_NEWIPC, CLONE_NEWPID, CLONE_NEWNET = 0x20000, 0x4000000, 0x8000000, 0x20000000, 0x40000000
 MS_NOSUID, MS_NODEV, MS_NOEXEC, MS_REC, MS_PRIVATE = 2, 4, 8, 16384, 1 << 18
+MS_RDONLY, MS_REMOUNT, MS_BIND = 1, 32, 4096
 PR_SET_PDEATHSIG, PR_SET_NO_NEW_PRIVS = 1, 38
 UID_BASE = 61000  # one unprivileged uid per worker slot, so RLIMIT_NPROC counts only that slot
 PRELOAD = ("numpy", "scipy", "scipy.signal", "scipy.linalg", "scipy.optimize", "scipy.integrate", "control",
@@ -141,6 +142,13 @@ def bwrap_path():
     return shutil.which("bwrap")
 
 
+def _venv_python():
+    """The interpreter by a path that exists inside the sandbox (the environment folder, symlinks resolved)."""
+    exe = Path(sys.executable)
+    candidate = Path(sys.prefix).resolve() / "bin" / exe.name
+    return str(candidate if candidate.exists() else exe)
+
+
 def _python_dirs():
     dirs = {Path(sys.prefix).resolve(), Path(sys.base_prefix).resolve(), Path(sys.executable).resolve().parent.parent}
     return sorted(dirs)
@@ -148,7 +156,8 @@ def _python_dirs():
 
 def _bwrap_command(python, course_dirs, hide, labs_dir):
     cmd = [bwrap_path(), "--die-with-parent", "--unshare-net", "--unshare-ipc", "--unshare-uts", "--unshare-pid",
-           "--new-session", "--ro-bind", "/usr", "/usr", "--ro-bind", "/etc", "/etc"]
+           "--new-session", "--tmpfs", "/tmp", "--ro-bind", "/usr", "/usr", "--ro-bind", "/etc", "/etc"]
+    # /tmp is mounted first: a kit or venv that lives under /tmp is bound on top of it below.
     for name in ("bin", "lib", "lib32", "lib64", "libx32", "sbin"):
         p = Path("/") / name
         if p.is_symlink():
@@ -160,7 +169,8 @@ def _bwrap_command(python, course_dirs, hide, labs_dir):
         d = Path(d).resolve()
         if d.exists() and not str(d).startswith(("/usr/", "/etc/")) and d not in bound:
             for parent in reversed(d.parents):  # bwrap would create missing parents as 0700
-                if parent != Path("/") and parent not in made and not any(parent == b or b in parent.parents for b in bound):
+                if parent not in (Path("/"), Path("/tmp")) and parent not in made \
+                        and not any(parent == b or b in parent.parents for b in bound):
                     cmd += ["--perms", "0755", "--dir", str(parent)]
                     made.add(parent)
             cmd += ["--ro-bind", str(d), str(d)]
@@ -171,7 +181,7 @@ def _bwrap_command(python, course_dirs, hide, labs_dir):
             cmd += ["--tmpfs", str(h)]
         elif h.is_file() and any(b in h.parents for b in bound):
             cmd += ["--ro-bind", "/dev/null", str(h)]
-    cmd += ["--dev", "/dev", "--proc", "/proc", "--tmpfs", "/tmp", "--chdir", "/tmp", "--clearenv",
+    cmd += ["--dev", "/dev", "--proc", "/proc", "--chdir", "/tmp", "--clearenv",
             "--cap-add", "CAP_SYS_ADMIN", "--cap-add", "CAP_SETUID", "--cap-add", "CAP_SETGID",
             "--cap-add", "CAP_KILL"]
     for k, v in _zygote_env().items():
@@ -209,7 +219,7 @@ class Sandbox:
         course_dirs = [package_root / n for n in ("course", "sim", "autograder")]
         hide = list(hide) + [package_root / "autograder" / "checks", package_root / "autograder" / "mutants",
                              package_root / "solutions", package_root / ".git", package_root / "gradebook.db"]
-        python = str(Path(sys.executable))
+        python = _venv_python()
         code = "import sys; sys.path.insert(0, %r); from autograder.sandbox import zygote_main; zygote_main()" % str(package_root)
         argv = [python, "-I", "-c", code, str(child.fileno()), "1" if self.use_bwrap else "0"]
         if self.use_bwrap:
@@ -531,8 +541,11 @@ def _monitor(req, fds, ctl, in_bwrap):
     work = "/tmp/work"
     if features["namespaces"]:
         _mount(None, "/", None, MS_REC | MS_PRIVATE)
+        kept = _open_dirs_under_tmp(req.get("labs_dir"))
         features["private_tmp"] = _mount("tmpfs", "/tmp", "tmpfs", MS_NOSUID | MS_NODEV,
                                          f"size={int(limits.tmp_mb)}m,mode=1777")
+        if features["private_tmp"]:
+            _rebind_dirs(kept)
     else:
         features["private_tmp"] = False
     if not features["private_tmp"]:
@@ -603,6 +616,37 @@ def _monitor(req, fds, ctl, in_bwrap):
             pass
         shutil.rmtree(work, ignore_errors=True)
     os._exit(0)
+
+
+def _open_dirs_under_tmp(labs_dir=None):
+    """O_PATH handles on the kit and Python folders that live under /tmp (a clone or CI run there).
+
+    The child's private /tmp would otherwise hide them; the handles let :func:`_rebind_dirs` mount
+    them again at the same paths, read-only with whatever was masked inside them still masked.
+    """
+    package_root = Path(__file__).resolve().parent.parent
+    wanted = _python_dirs() + [package_root / n for n in ("course", "sim", "autograder")]
+    if labs_dir:
+        wanted.append(Path(labs_dir))
+    kept = []
+    for d in wanted:
+        d = Path(d).resolve()
+        if Path("/tmp") in d.parents and d.is_dir():
+            try:
+                kept.append((str(d), os.open(str(d), os.O_PATH | os.O_DIRECTORY)))
+            except OSError:
+                pass
+    return kept
+
+
+def _rebind_dirs(kept):
+    for path, fd in kept:
+        try:
+            os.makedirs(path, mode=0o755, exist_ok=True)
+            _mount(f"/proc/self/fd/{fd}", path, None, MS_BIND | MS_REC)
+            _mount(None, path, None, MS_BIND | MS_REMOUNT | MS_RDONLY | MS_REC)
+        finally:
+            os.close(fd)
 
 
 def _world_traversable():
