@@ -65,7 +65,8 @@ def _check_closed_loop_tf(student, loop):
     w = np.array([0.1, 0.5, 1.0, 2.0, 5.0, 20.0])
     expect_close(_evaluate(got, 0.0), float(control.dcgain(expected)), rtol=1e-6,
                  what=f"{what} at s = 0 (the DC gain)", inputs=loop,
-                 hint="With an integrator in G, C/R at s = 0 is 1/H(0): check that H enters the denominator.")
+                 hint="With an integrator in G, C/R at s = 0 is 1/H(0): a negative value points to positive feedback, "
+                      "a value that ignores the sensor gain to H left out of the denominator.")
     expect_close(_evaluate(got, 1j * w), expected(1j * w), rtol=1e-6, atol=1e-12,
                  what=f"{what} evaluated at s = j w, w = {w.tolist()} rad/s", inputs=loop,
                  hint="Multiply out: C/R = nG dH / (dG dH + nG nH); the feedback is negative.")
@@ -195,10 +196,11 @@ def test_classify_public(student, rng):
 
 @check("classify_damping", points=2, hidden=True)
 def test_classify_hidden(student, rng):
-    _check_classify(student, _arm(rng, zeta=float(rng.uniform(0.85, 0.95))), "an arm just below critical damping")
-    _check_classify(student, _arm(rng, zeta=float(rng.uniform(1.05, 1.2))), "an arm just above critical damping")
-    _check_classify(student, _arm(rng, zeta=1.0), "an arm built to be critically damped")
-    _check_classify(student, _arm(rng, zeta=1.0 + 3e-9), "an arm critically damped up to rounding")
+    # the labels stay neutral: naming the regime would give the expected answer away
+    _check_classify(student, _arm(rng, zeta=float(rng.uniform(0.85, 0.95))), "hidden arm 1, near critical damping")
+    _check_classify(student, _arm(rng, zeta=float(rng.uniform(1.05, 1.2))), "hidden arm 2, near critical damping")
+    _check_classify(student, _arm(rng, zeta=1.0), "hidden arm 3, near critical damping")
+    _check_classify(student, _arm(rng, zeta=1.0 + 3e-9), "hidden arm 4, near critical damping")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -6,7 +6,7 @@ so any algebraically equal form passes and the symbols only need the right names
 import numpy as np
 import sympy
 
-from autograder.framework import check, expect_close, expect_equal, fail
+from autograder.framework import WrongType, check, expect_close, expect_equal, fail
 from course.models import laplace as lp
 
 LAB = "lab2"
@@ -74,7 +74,14 @@ def _time_function(rng):
 
 def _check_transform(student, f, sigma):
     inputs = {"f": f}
-    got = student.call("transform", f)
+    try:
+        got = student.call("transform", f)
+    except WrongType as exc:
+        # the usual cause: laplace_transform without noconds=True returns (F, abscissa, condition), and the
+        # condition (a sympy boolean) cannot travel back; say so rather than only naming the type
+        fail(f"the result could not be sent back to the grader ({exc.detail}); if it came from sympy.laplace_transform "
+             "without noconds=True, that is a tuple (F, abscissa, conditions): return F(s) alone",
+             what="F(s) = L[f(t)]", inputs=inputs)
     expected = lp.laplace_transform(f)
     points = [sigma + 1.5, sigma + 3.0, sigma + 2.0 + 1.0j]
     _expect_same_function(got, expected, "s", points, "F(s) = L[f(t)]", inputs,
