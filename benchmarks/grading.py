@@ -67,13 +67,13 @@ def run_nbgrader(root, lab, nb_name, subs, work):
     return scores, seconds
 
 
-def run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap):
-    folder = work / "submitted"
+def run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, tag):
+    folder = work / f"submitted-{tag}"
     for sid, _kind, data in subs:
         (folder / sid / lab).mkdir(parents=True)
         (folder / sid / lab / nb_name).write_bytes(data)
     t0 = time.perf_counter()
-    summary = batch.grade_batch(lab, folder, work / "course-grade", root=root, jobs=jobs, limits=Limits(),
+    summary = batch.grade_batch(lab, folder, work / f"course-grade-{tag}", root=root, jobs=jobs, limits=Limits(),
                                 use_bwrap=use_bwrap, progress=False, log=lambda *a: None)
     seconds = time.perf_counter() - t0
     res = summary["results"]
@@ -97,11 +97,19 @@ def main(argv=None):
           f"{'yes' if (bwrap_path() and not args.no_bwrap) else 'no'}", flush=True)
     with tempfile.TemporaryDirectory(prefix="grading-bench-") as tmp:
         work = Path(tmp)
-        ours, t_ours, sandboxes = run_course_grade(root, lab, nb_name, subs, work, args.jobs, use_bwrap)
-        print(f"course grade     : {t_ours:7.1f} s total, {t_ours / len(subs):6.3f} s/submission "
+        # course grade runs before and after nbgrader and the two times are averaged, so a change in
+        # the machine's load during the run (shared CI machines) does not favour either grader
+        ours, t_before, sandboxes = run_course_grade(root, lab, nb_name, subs, work, args.jobs, use_bwrap, "before")
+        print(f"course grade (1)  : {t_before:7.1f} s total, {t_before / len(subs):6.3f} s/submission "
               f"(sandbox: {', '.join(sorted(sandboxes))})", flush=True)
         theirs, t_theirs = run_nbgrader(root, lab, nb_name, subs, work)
         print(f"nbgrader autograde: {t_theirs:7.1f} s total, {t_theirs / len(subs):6.3f} s/submission", flush=True)
+        again, t_after, _ = run_course_grade(root, lab, nb_name, subs, work, args.jobs, use_bwrap, "after")
+        print(f"course grade (2)  : {t_after:7.1f} s total, {t_after / len(subs):6.3f} s/submission", flush=True)
+        if again != ours:
+            print("course grade gave different scores in its two runs")
+        t_ours = (t_before + t_after) / 2
+        print(f"course grade      : {t_ours / len(subs):6.3f} s/submission (mean of both runs)")
     disagree = []
     kinds = {}
     for sid, kind, _ in subs:
@@ -117,7 +125,7 @@ def main(argv=None):
     else:
         print(f"scores agree on all {len(subs)} submissions")
     print(f"speedup_vs_nbgrader: {t_theirs / t_ours:.1f}")
-    return 1 if disagree else 0
+    return 1 if disagree or again != ours else 0
 
 
 if __name__ == "__main__":
