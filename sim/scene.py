@@ -53,6 +53,15 @@ def body_accessors(bodies):
 class Sensors:
     """One reading of a scene, taken at the start of a control period.
 
+    Parameters
+    ----------
+    t : float
+        Time of the reading in s.
+    q, qd : list of float
+        Position (rad) and rate (rad/s) of every degree of freedom, in ``Scene.dof_names`` order.
+    **extra
+        Further readings a scene adds, stored as attributes of the same name.
+
     Attributes
     ----------
     t : float
@@ -62,6 +71,12 @@ class Sensors:
 
     Scenes add their own readings as attributes (a motor current, a tendon force,
     Roger's eye images and hand contacts); each scene documents them.
+
+    Examples
+    --------
+    >>> s = Sensors(0.25, [0.1], [0.0], current=1.5)
+    >>> s.q, s.current
+    ([0.1], 1.5)
     """
 
     __slots__ = ("t", "q", "qd", "__dict__")
@@ -87,6 +102,11 @@ def joint_torque(parent, child, tau):
     tau : float
         Torque in N m, counter-clockwise positive on the child.
 
+    Returns
+    -------
+    None
+        The torque is added to the bodies' accumulated ``torque`` for the next space step.
+
     Examples
     --------
     >>> space = pymunk.Space()
@@ -107,6 +127,7 @@ class Scene:
     :meth:`actuate` and, when it has more than positions and rates to report,
     :meth:`sense`. The runner (:func:`sim.run`) calls, every step,
     ``read()``, ``actuate(torques, qd)`` and then ``step(dt)``; every control period ``sense(t)``.
+    The base constructor takes no parameters: it makes an empty space without gravity at time 0.
 
     Attributes
     ----------
@@ -124,6 +145,19 @@ class Scene:
         ``(xmin, xmax, ymin, ymax)`` of the drawing, in m.
     substeps : int
         pymunk steps per simulation step (each of ``dt / substeps``).
+
+    Examples
+    --------
+    The cycle the runner goes through, by hand, on the direct-drive rotor:
+
+    >>> from sim.direct_drive import DirectDriveScene
+    >>> scene = DirectDriveScene(inertia=0.5, damping=1.0)
+    >>> q, qd = scene.read()
+    >>> scene.actuate([1.0], qd)
+    [1.0]
+    >>> scene.step(0.01)
+    >>> round(scene.time, 3), scene.sense(scene.time).qd[0] > 0
+    (0.01, True)
     """
 
     name = "scene"
@@ -141,28 +175,105 @@ class Scene:
 
     # -- interface used by the runner -------------------------------------------------
     def read(self):
-        """Return ``(q, qd)``: lists of positions and rates of every DOF."""
+        """Return the positions and rates of every degree of freedom.
+
+        Returns
+        -------
+        q, qd : list of float
+            Positions (rad, or the unit in ``dof_units``) and rates, in ``dof_names`` order.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> DirectDriveScene(angle=0.3).read()
+        ([0.3], [0.0])
+        """
         raise NotImplementedError
 
     def actuate(self, torques, qd=None):
-        """Set the body torques for the next step from commanded ``torques``; return those applied.
+        """Set the body torques for the next step from the commanded torques.
 
-        ``qd`` is the latest ``read()`` rate list (the runner passes it so that motor
-        limits and dampers need no second read); None means read it now.
+        Parameters
+        ----------
+        torques : sequence of float
+            Commanded torque of every degree of freedom in N m (volts for a scene commanded
+            in volts), in ``dof_names`` order.
+        qd : list of float, optional
+            The latest ``read()`` rate list (the runner passes it so that motor limits and
+            dampers need no second read); None means read it now.
+
+        Returns
+        -------
+        list of float
+            The torques actually applied, after the scene's limits.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> DirectDriveScene(max_torque=0.5).actuate([2.0])
+        [0.5]
         """
         raise NotImplementedError
 
     def sense(self, t):
-        """Return a :class:`Sensors` reading at time ``t`` (positions and rates by default)."""
+        """Take a sensor reading at time ``t`` (positions and rates unless a scene adds more).
+
+        Parameters
+        ----------
+        t : float
+            Time stamp of the reading in s.
+
+        Returns
+        -------
+        Sensors
+            The reading; scenes with extra sensors attach them as attributes.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> DirectDriveScene(angle=0.2).sense(0.0)
+        Sensors(t=0.0000, q=[0.2], qd=[0.0])
+        """
         q, qd = self.read()
         return Sensors(t, q, qd)
 
     def probe(self):
-        """Return a tuple of the extra quantities named in ``probe_names``."""
+        """Return the extra per-step quantities named in ``probe_names``.
+
+        Returns
+        -------
+        tuple of float
+            One value per name in ``probe_names`` (empty for the base class).
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> DirectDriveScene().probe()
+        ()
+        """
         return ()
 
     def step(self, dt):
-        """Advance the physics by ``dt`` seconds."""
+        """Advance the physics by ``dt`` seconds, in ``substeps`` equal pymunk steps.
+
+        Parameters
+        ----------
+        dt : float
+            Step length in s.
+
+        Returns
+        -------
+        None
+            The space and ``time`` are advanced in place.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> scene = DirectDriveScene()
+        >>> scene.step(0.002); scene.step(0.002)
+        >>> round(scene.time, 6)
+        0.004
+        """
         n = self.substeps
         if n == 1:
             self.space.step(dt)
@@ -174,11 +285,39 @@ class Scene:
 
     # -- optional -----------------------------------------------------------------------
     def place_ball(self, x, y):
-        """Move the scene's target object to ``(x, y)`` (scenes without one ignore it)."""
+        """Move the scene's target object to ``(x, y)`` (scenes without one ignore it).
+
+        Parameters
+        ----------
+        x, y : float
+            Target position in m, world frame.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> DirectDriveScene().place_ball(0.1, 0.2) is None
+        True
+        """
 
     def draw_items(self):
-        """Return what a viewer draws: a list of ``("circle", (x, y), r, colour)`` and
-        ``("line", (x0, y0), (x1, y1), width, colour)`` tuples in metres."""
+        """List what a viewer draws, in metres.
+
+        Returns
+        -------
+        list of tuple
+            ``("circle", (x, y), r, colour)`` and ``("line", (x0, y0), (x1, y1), width, colour)``
+            entries, one per circle or segment shape in the space.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> [item[0] for item in DirectDriveScene().draw_items()]
+        ['line']
+        """
         items = []
         for shape in self.space.shapes:
             body = shape.body
