@@ -10,7 +10,7 @@ import pytest
 
 from autograder import framework, runner
 
-__all__ = ["pytest_addoption", "student", "rng"]
+__all__ = ["pytest_addoption", "student", "rng", "_notebook_namespace"]
 
 
 def pytest_addoption(parser):

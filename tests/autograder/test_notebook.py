@@ -102,3 +102,17 @@ def test_call_function_kinds():
     args = [[1, 2]]
     assert runner.call_function(ns, "mutate", args, {}) == ("ok", 3)
     assert args == [[1, 2]]  # the grader's inputs are copied before the student sees them
+
+
+def test_check_module_runs_as_a_pytest_suite(toy_root):
+    import subprocess
+    import sys
+
+    def run(notebook):
+        proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "autograder.pytest_plugin",
+                               str(toy_root / "autograder/checks/toylab.py"), "--notebook", str(toy_root / notebook)],
+                              capture_output=True, text=True, cwd=toy_root)
+        return proc.stdout.strip().splitlines()[-1]
+
+    assert "4 passed" in run(SOLUTION)
+    assert "4 failed" in run("labs/toylab/toylab.ipynb")
