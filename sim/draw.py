@@ -109,6 +109,16 @@ def animate(frames, bounds, title="", interval=40):
     Returns
     -------
     matplotlib.animation.FuncAnimation
+        One animation frame per captured frame; its figure is already closed, so nothing
+        is shown until the animation is saved or rendered.
+
+    Examples
+    --------
+    >>> from sim.direct_drive import DirectDriveScene
+    >>> _, frames = capture(DirectDriveScene(), lambda t, s: [0.01], 0.02, every=10)
+    >>> anim = animate(frames, DirectDriveScene.bounds)
+    >>> type(anim).__name__, len(anim.to_jshtml()) > 1000
+    ('FuncAnimation', True)
     """
     fig, ax = plt.subplots(figsize=(5, 5), dpi=72)     # every frame becomes a PNG: keep them light
 
@@ -127,10 +137,30 @@ def animation_html(frames, bounds, title="", interval=40):
 
     In a notebook: ``IPython.display.HTML(animation_html(frames, scene.bounds))``.
 
+    Parameters
+    ----------
+    frames : list of (float, list)
+        From :func:`capture`.
+    bounds : tuple of float
+        Drawing limits ``(xmin, xmax, ymin, ymax)``, m.
+    title : str, optional
+        Shown with the time of each frame.
+    interval : int, optional
+        Milliseconds between frames.
+
     Returns
     -------
     str
-        HTML made by ``FuncAnimation.to_jshtml``.
+        HTML made by ``FuncAnimation.to_jshtml``, with the player's web-font icons replaced
+        by plain characters so it works offline.
+
+    Examples
+    --------
+    >>> from sim.direct_drive import DirectDriveScene
+    >>> _, frames = capture(DirectDriveScene(), lambda t, s: [0.01], 0.02, every=10)
+    >>> html = animation_html(frames, DirectDriveScene.bounds)
+    >>> "<script" in html, "font-awesome" in html
+    (True, False)
     """
     html = animate(frames, bounds, title, interval).to_jshtml(default_mode="once")
     return _offline_player(html)
@@ -163,6 +193,11 @@ def snapshot(scene, path, title=None):
         PNG file to write.
     title : str, optional
         Figure title (the scene's name and time by default).
+
+    Returns
+    -------
+    None
+        The file is written and the figure closed.
 
     Examples
     --------

@@ -23,8 +23,16 @@ def show_run(scene, controller, seconds, every=40, **run_options):
     Returns
     -------
     recorder : sim.Recorder
+        The run's history.
     html : IPython.display.HTML
         A self-contained JavaScript player (no ffmpeg).
+
+    Examples
+    --------
+    >>> from sim.direct_drive import DirectDriveScene
+    >>> rec, html = show_run(DirectDriveScene(), lambda t, s: [0.01], 0.02, every=10)
+    >>> len(rec), type(html).__name__
+    (20, 'HTML')
     """
     from IPython.display import HTML
 
@@ -97,8 +105,28 @@ class BallPlacer:
             self.place(event.xdata, event.ydata)
 
     def place(self, x, y, show=True):
-        """Build a scene with the ball at ``(x, y)``, run it, show the result (unless ``show`` is
-        False); return the recorder."""
+        """Build a scene with the ball at ``(x, y)``, run it and (unless ``show`` is False) display the result.
+
+        Parameters
+        ----------
+        x, y : float
+            Ball position in m, world frame.
+        show : bool, optional
+            Display the animation and the error plot in the widget's output area (default True).
+
+        Returns
+        -------
+        sim.Recorder or None
+            The run's history, or None when the scene refused the position (outside the world
+            or on Roger's body); with ``show`` the refusal is printed in the output area.
+
+        Examples
+        --------
+        >>> from sim.scenes import build, default_controller
+        >>> placer = BallPlacer(lambda: build("roger"), default_controller, seconds=0.02)
+        >>> len(placer.place(0.8, 0.5, show=False)), placer.place(0.0, 0.0, show=False)
+        (20, None)
+        """
         from IPython.display import HTML, display
         import matplotlib.pyplot as plt
 

@@ -93,7 +93,21 @@ class LookAndReach:
         self.forget()
 
     def forget(self):
-        """Start over from the look phase (after the ball moved); the setpoints stay."""
+        """Start over from the look phase (after the ball moved); the setpoints stay.
+
+        Returns
+        -------
+        None
+            ``phase`` is ``"look"`` again and ``estimate``, ``arm``, ``reach_time`` and
+            ``contact_time`` are cleared.
+
+        Examples
+        --------
+        >>> ctrl = LookAndReach()
+        >>> ctrl.phase, ctrl.estimate = "touch", (0.8, 0.5)
+        >>> ctrl.forget(); ctrl.phase, ctrl.estimate
+        ('look', None)
+        """
         self.phase, self.estimate, self.arm = "look", None, None
         self.reach_time = self.contact_time = None
         self._settled = 0

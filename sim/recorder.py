@@ -14,6 +14,19 @@ class Recorder:
     Filled by :func:`sim.run`; read through the array attributes, which are built on
     first use.
 
+    Parameters
+    ----------
+    dof_names : sequence of str
+        Names of the degrees of freedom, one column each.
+    dof_units : sequence of str, optional
+        Unit of each degree of freedom; ``"rad"`` for all of them by default.
+    probe_names : sequence of str, optional
+        Names of the scene's extra per-step quantities (none by default).
+    probe_units : sequence of str, optional
+        Their units (empty strings by default).
+    title : str, optional
+        Description of the run, used in plot titles.
+
     Attributes
     ----------
     dof_names, dof_units : tuple of str
@@ -48,12 +61,55 @@ class Recorder:
         self._arrays = None
 
     def append(self, t, q, qd, reference, torque, probe):
-        """Add one step (normally called by the runner)."""
+        """Add one step (normally called by the runner).
+
+        Parameters
+        ----------
+        t : float
+            Time of the step in s.
+        q, qd : sequence of float
+            Positions and rates of every degree of freedom.
+        reference : sequence of float or None
+            The controller's reference, or None when it gives none (recorded as NaN).
+        torque : sequence of float
+            Torques applied in this step (N m, or N for a linear DOF).
+        probe : sequence of float
+            Values of the scene's probes, in ``probe_names`` order (empty without probes).
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> rec = Recorder(("joint",))
+        >>> rec.append(0.0, [0.0], [0.0], None, [0.0], ())
+        >>> len(rec), bool(np.isnan(rec.reference[0, 0]))
+        (1, True)
+        """
         self.rows.append((t, q, qd, reference, torque, probe))
         self._arrays = None
 
     def mark(self, t, text):
-        """Note an event (a ball placed, a contact) at time ``t``."""
+        """Note an event (a ball placed, a contact) at time ``t``.
+
+        Parameters
+        ----------
+        t : float
+            Time of the event in s.
+        text : str
+            What happened; plots draw a dotted line at ``t``.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> rec = Recorder(("joint",))
+        >>> rec.mark(0.5, "ball placed"); rec.events
+        [(0.5, 'ball placed')]
+        """
         self.events.append((t, text))
 
     def __len__(self):
@@ -88,7 +144,29 @@ class Recorder:
         return {name: p[:, i] for i, name in enumerate(self.probe_names)}
 
     def column(self, dof):
-        """Return the column index of a DOF given by name or index."""
+        """Return the column index of a DOF given by name or index.
+
+        Parameters
+        ----------
+        dof : str or int
+            A name from ``dof_names`` or a column index.
+
+        Returns
+        -------
+        int
+            The column index.
+
+        Raises
+        ------
+        KeyError
+            If ``dof`` is a name that is not among ``dof_names``.
+
+        Examples
+        --------
+        >>> rec = Recorder(("shoulder", "elbow"))
+        >>> rec.column("elbow"), rec.column(0)
+        (1, 0)
+        """
         if isinstance(dof, str):
             if dof not in self.dof_names:
                 raise KeyError(f"no DOF named {dof!r}; the DOFs are {self.dof_names}")
@@ -102,6 +180,11 @@ class Recorder:
         ----------
         path : str or pathlib.Path
             File to write.
+
+        Returns
+        -------
+        None
+            The file is written; the header row names each column with its unit.
 
         Examples
         --------

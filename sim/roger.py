@@ -21,6 +21,19 @@ _PARKED = (50.0, 50.0)       # where the ball waits when none is placed (far out
 class RogerSensors(Sensors):
     """Roger's readings.
 
+    Parameters
+    ----------
+    t : float
+        Time of the reading, s.
+    q, qd : list of float
+        Joint angles (rad) and rates (rad/s) in ``course.models.roger.DOF_NAMES`` order.
+    contact : tuple of bool
+        ``(left, right)``: the hand touches the ball.
+    contact_force : tuple of float
+        ``(left, right)`` contact force magnitude on each hand, N.
+    ball : tuple of float or None
+        Ball position (m) the eye images are rendered from; None when there is no ball.
+
     Attributes
     ----------
     t, q, qd
@@ -32,6 +45,12 @@ class RogerSensors(Sensors):
         ``(left, right)``: the hand touches the ball.
     contact_force : tuple of float
         ``(left, right)`` contact force magnitude on each hand, N.
+
+    Examples
+    --------
+    >>> s = RogerSensors(0.0, list(R.HOME), [0.0] * 6, (False, False), (0.0, 0.0), None)
+    >>> [int(image.max()) <= 2 for image in s.images], s.contact
+    ([True, True], (False, False))
     """
 
     __slots__ = ()
@@ -181,7 +200,19 @@ class RogerScene(Scene):
         self.ball_body.position = self.ball
 
     def remove_ball(self):
-        """Take the ball out of the world."""
+        """Take the ball out of the world.
+
+        Returns
+        -------
+        None
+            ``ball`` becomes None and the ball's body is parked out of reach.
+
+        Examples
+        --------
+        >>> scene = RogerScene(ball=(0.8, 0.5))
+        >>> scene.remove_ball(); scene.ball is None
+        True
+        """
         self.ball = None
         self.ball_body.position = _PARKED
 

@@ -42,7 +42,29 @@ class Simulation:
         self.steps = 0
 
     def advance(self, n_steps, events=None):
-        """Advance ``n_steps`` steps; ``events`` maps a step number (counted from now) to ``f(scene)``."""
+        """Advance the simulation by ``n_steps`` steps, continuing the delay line and control phase.
+
+        Parameters
+        ----------
+        n_steps : int
+            Number of physics steps of length ``dt`` to take.
+        events : dict of int to callable, optional
+            Maps a step number, counted from this call's first step, to ``f(scene)``, called
+            before that step (and marked in the recorder under the function's name).
+
+        Returns
+        -------
+        Recorder
+            The simulation's recorder, now ``n_steps`` rows longer.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> simulation = Simulation(DirectDriveScene(), lambda t, s: [0.1])
+        >>> rec = simulation.advance(3, events={1: lambda scene: None})
+        >>> len(rec), rec.events[0][1]
+        (3, '<lambda>')
+        """
         scene, controller, dt, delay = self.scene, self.controller, self.dt, self.delay
         events = events or {}
         rec = self.recorder

@@ -15,6 +15,13 @@ _COLOURS = {"steelblue": (70, 130, 180), "royalblue": (65, 105, 225), "red": (22
 class WorldView:
     """Map metres to pixels for a square window showing ``bounds``.
 
+    Parameters
+    ----------
+    bounds : tuple of float
+        ``(xmin, xmax, ymin, ymax)`` of the world shown, m.
+    size : int, optional
+        Width and height of the window in pixels; the longer side of ``bounds`` fills it.
+
     Examples
     --------
     >>> view = WorldView((-2.0, 2.0, -2.0, 2.0), 400)
@@ -28,16 +35,77 @@ class WorldView:
         self.scale = size / max(xmax - xmin, ymax - ymin)
 
     def to_pixels(self, p):
+        """Convert a world point to window pixels (y grows downwards on screen).
+
+        Parameters
+        ----------
+        p : sequence of float
+            ``(x, y)`` in m.
+
+        Returns
+        -------
+        tuple of int
+            ``(column, row)`` in pixels, rounded.
+
+        Examples
+        --------
+        >>> WorldView((-1.0, 1.0, -1.0, 1.0), 100).to_pixels((1.0, 1.0))
+        (100, 0)
+        """
         xmin, _, _, ymax = self.bounds
         return (int(round((p[0] - xmin) * self.scale)), int(round((ymax - p[1]) * self.scale)))
 
     def to_world(self, pixel):
+        """Convert window pixels back to a world point.
+
+        Parameters
+        ----------
+        pixel : sequence of float
+            ``(column, row)`` in pixels.
+
+        Returns
+        -------
+        tuple of float
+            ``(x, y)`` in m.
+
+        Examples
+        --------
+        >>> WorldView((-1.0, 1.0, -1.0, 1.0), 100).to_world((0, 100))
+        (-1.0, -1.0)
+        """
         xmin, _, _, ymax = self.bounds
         return (xmin + pixel[0] / self.scale, ymax - pixel[1] / self.scale)
 
 
 def render_surface(surface, scene, view, status=""):
-    """Draw ``scene`` on a pygame surface (works without a display)."""
+    """Draw ``scene`` on a pygame surface (works without a display).
+
+    Parameters
+    ----------
+    surface : pygame.Surface
+        What to draw on; it is cleared to white first.
+    scene : sim.scene.Scene
+        The scene; its ``draw_items()`` are drawn.
+    view : WorldView
+        The metre-to-pixel mapping.
+    status : str, optional
+        A line of text drawn at the top left (when pygame's font module is initialised).
+
+    Returns
+    -------
+    None
+
+    Examples
+    --------
+    >>> import os; os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+    '1'
+    >>> import pygame
+    >>> from sim.direct_drive import DirectDriveScene
+    >>> surface = pygame.Surface((100, 100))
+    >>> render_surface(surface, DirectDriveScene(), WorldView(DirectDriveScene.bounds, 100))
+    >>> surface.get_at((50, 50))[:3] != (255, 255, 255)
+    True
+    """
     import pygame
 
     surface.fill((255, 255, 255))
@@ -82,6 +150,16 @@ def run_window(build, make_controller, size=700, fps=50, max_frames=None, **run_
     -----
     Left click: put the ball there (scenes with a ball). Space: pause or resume.
     R: reset. Q or Escape: quit.
+
+    Examples
+    --------
+    With SDL's dummy video driver no window appears; three frames at 50 fps advance 60 ms:
+
+    >>> import os; os.environ["SDL_VIDEODRIVER"] = "dummy"
+    >>> from sim.scenes import build, default_controller
+    >>> rec = run_window(lambda: build("direct_drive"), default_controller, size=100, max_frames=3)
+    >>> len(rec)
+    60
     """
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     import pygame
