@@ -15,6 +15,12 @@ def pending(what="this cell"):
     what : str
         Shown in the note, e.g. ``"the step-response figure"``.
 
+    Yields
+    ------
+    None
+        The ``with`` block runs once; a ``NotImplementedError`` raised in it is caught and
+        printed as a note, any other exception passes through.
+
     Examples
     --------
     >>> def unfinished():

@@ -55,6 +55,16 @@ def markdown(src, grade_id=None):
 def code(src):
     """Return a plain code cell (no nbgrader role).
 
+    Parameters
+    ----------
+    src : str
+        Python source; common indentation and surrounding blank lines are removed.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        A code cell without outputs.
+
     Examples
     --------
     >>> code("x = 1").source
@@ -64,7 +74,26 @@ def code(src):
 
 
 def locked_code(src, grade_id):
-    """Return a read-only code cell (set-up code students should not change)."""
+    """Return a read-only code cell (set-up code students should not change).
+
+    Parameters
+    ----------
+    src : str
+        Python source (dedented).
+    grade_id : str
+        nbgrader id of the cell.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        A code cell whose nbgrader metadata marks it locked, neither graded nor a solution.
+
+    Examples
+    --------
+    >>> meta = locked_code("import numpy as np", "setup").metadata["nbgrader"]
+    >>> meta["locked"], meta["grade"], meta["grade_id"]
+    (True, False, 'setup')
+    """
     cell = nbformat.v4.new_code_cell(_dedent(src))
     cell.metadata.update(_nbgrader(grade_id, locked=True))
     return cell
@@ -72,6 +101,18 @@ def locked_code(src, grade_id):
 
 def solution(src, grade_id):
     """Return an nbgrader solution cell; ``### BEGIN SOLUTION``/``### END SOLUTION`` regions are cleared on release.
+
+    Parameters
+    ----------
+    src : str
+        Python source with the solution regions marked (dedented).
+    grade_id : str
+        nbgrader id of the cell.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        A code cell marked as a solution (not graded, not locked).
 
     Examples
     --------
@@ -86,6 +127,21 @@ def solution(src, grade_id):
 
 def tests(src, grade_id, points):
     """Return an nbgrader autograded test cell worth ``points``.
+
+    Parameters
+    ----------
+    src : str
+        The test code (dedented); hidden tests sit between ``### BEGIN HIDDEN TESTS`` and
+        ``### END HIDDEN TESTS``.
+    grade_id : str
+        nbgrader id of the cell.
+    points : int or float
+        What the cell is worth.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        A locked, graded code cell.
 
     Examples
     --------
@@ -105,12 +161,22 @@ def write_notebook(path, cells, title=None):
     path : str or Path
         Destination ``.ipynb``; parent folders are created.
     cells : list of nbformat.NotebookNode
+        The cells, in order; each gets a stable id ``cell-NNN``.
     title : str, optional
         Stored in the notebook metadata.
 
     Returns
     -------
     pathlib.Path
+        The file written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = write_notebook(Path(tempfile.mkdtemp()) / "nb" / "demo.ipynb", [markdown("# Demo"), code("1 + 1")])
+    >>> nb = nbformat.read(path, as_version=4)
+    >>> [c.id for c in nb.cells], nb.cells[1].outputs
+    (['cell-000', 'cell-001'], [])
     """
     nb = nbformat.v4.new_notebook()
     nb.cells = list(cells)

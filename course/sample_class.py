@@ -72,12 +72,23 @@ def mutant_sources(lab, root=None):
     Parameters
     ----------
     lab : str
+        The lab's folder name, for example ``"lab1"``.
     root : path-like, optional
         The kit's root folder.
 
     Returns
     -------
     list of tuple
+        One ``(file stem, MUTATES value or None, first docstring line, file text)`` per
+        ``autograder/mutants/<lab>/*.py`` file, in file-name order (files starting with ``_`` skipped).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> kit = Path(tempfile.mkdtemp()); folder = kit / "autograder/mutants/labX"; folder.mkdir(parents=True)
+    >>> _ = (folder / "sign.py").write_text("'''Mutant: wrong sign.'''\\nMUTATES = 'gain'\\n")
+    >>> [m[:3] for m in mutant_sources("labX", kit)]
+    [('sign', 'gain', 'Mutant: wrong sign.')]
     """
     folder = Path(root or ROOT) / "autograder" / "mutants" / lab
     found = []
@@ -106,12 +117,32 @@ def sample_class(lab, root=None, size=12):
     lab : str
         For example ``"lab1"``.
     root : path-like, optional
+        The kit's root folder (with ``solutions/<lab>``, ``labs/<lab>`` and the mutants).
     size : int
-        Number of students (at least 8).
+        Number of students (at least 8); mutants fill the places beyond the eight fixed ones,
+        as far as there are mutants.
 
     Returns
     -------
     dict
+        Student id to ``(description of the submission, the .ipynb file's bytes)``; the
+        choice of mutants and the random bytes are seeded by the lab's name.
+
+    Examples
+    --------
+    A kit with a one-function lab and one mutant, made on the spot:
+
+    >>> import tempfile
+    >>> from course.notebook_authoring import solution as sol, write_notebook
+    >>> kit = Path(tempfile.mkdtemp())
+    >>> _ = write_notebook(kit / "solutions/labX/labX.ipynb",
+    ...                    [sol("def f():\\n    ### BEGIN SOLUTION\\n    return 1\\n    ### END SOLUTION", "f")])
+    >>> _ = write_notebook(kit / "labs/labX/labX.ipynb", [sol("def f():\\n    raise NotImplementedError()", "f")])
+    >>> mutants = kit / "autograder/mutants/labX"; mutants.mkdir(parents=True)
+    >>> _ = (mutants / "off_by_one.py").write_text("'''Mutant: returns 2.'''\\nMUTATES = 'f'\\n\\ndef f():\\n    return 2\\n")
+    >>> students = sample_class("labX", kit, size=9)
+    >>> len(students), students["ada_full"][0], students["student_01 (off_by_one)"][0]
+    (9, 'full marks', 'mistake: Mutant: returns 2.')
     """
     root = Path(root or ROOT)
     solution = nbformat.read(root / "solutions" / lab / f"{lab}.ipynb", as_version=4)
@@ -148,14 +179,33 @@ def write_sample_class(lab, out_dir, root=None, size=12):
     Parameters
     ----------
     lab : str
+        For example ``"lab1"``.
     out_dir : path-like
+        Folder that receives one sub-folder per student.
     root : path-like, optional
+        The kit's root folder.
     size : int
+        Number of students, as for :func:`sample_class`.
 
     Returns
     -------
     dict
         ``{student_id: kind}``.
+
+    Examples
+    --------
+
+    >>> import tempfile
+    >>> from course.notebook_authoring import solution as sol, write_notebook
+    >>> kit = Path(tempfile.mkdtemp())
+    >>> _ = write_notebook(kit / "solutions/labX/labX.ipynb",
+    ...                    [sol("def f():\\n    ### BEGIN SOLUTION\\n    return 1\\n    ### END SOLUTION", "f")])
+    >>> _ = write_notebook(kit / "labs/labX/labX.ipynb", [sol("def f():\\n    raise NotImplementedError()", "f")])
+    >>> mutants = kit / "autograder/mutants/labX"; mutants.mkdir(parents=True)
+    >>> _ = (mutants / "off_by_one.py").write_text("'''Mutant: returns 2.'''\\nMUTATES = 'f'\\n\\ndef f():\\n    return 2\\n")
+    >>> kinds = write_sample_class("labX", kit / "submitted", kit, size=8)
+    >>> (kit / "submitted" / "ada_full" / "labX" / "labX.ipynb").exists(), kinds["no cells"]
+    (True, 'broken: a notebook with no cells')
     """
     out = Path(out_dir)
     kinds = {}

@@ -123,6 +123,7 @@ def execute_notebook(path, timeout=300, cache_dir=None, refresh=False):
     Parameters
     ----------
     path : path-like
+        The notebook to run.
     timeout : float
         Seconds allowed per cell.
     cache_dir : path-like, optional
@@ -135,6 +136,21 @@ def execute_notebook(path, timeout=300, cache_dir=None, refresh=False):
     Returns
     -------
     nbformat.NotebookNode
+        The executed notebook (or the cached copy); an execution without errors is stored in
+        ``cache_dir`` when one is given.
+
+    Examples
+    --------
+    A notebook whose fingerprint is in the cache is read from there, without starting a kernel:
+
+    >>> import tempfile
+    >>> tmp = Path(tempfile.mkdtemp())
+    >>> nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1 + 1")])
+    >>> nbformat.write(nb, tmp / "demo.ipynb")
+    >>> nb.cells[0].outputs = [nbformat.v4.new_output("execute_result", data={"text/plain": "2"})]
+    >>> nbformat.write(nb, tmp / f"demo.{source_fingerprint(tmp / 'demo.ipynb')[:20]}.ipynb")
+    >>> execute_notebook(tmp / "demo.ipynb", cache_dir=tmp).cells[0].outputs[0].data["text/plain"]
+    '2'
     """
     from nbclient import NotebookClient
 
@@ -206,6 +222,15 @@ def render_chapter(nb, nav_html=""):
     Returns
     -------
     str
+        The page: math converted to MathML, widget outputs replaced by a note, and the
+        scripts nbconvert would fetch from a CDN removed.
+
+    Examples
+    --------
+    >>> nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("# Loops\\nThe gain is $K$.")])
+    >>> page = render_chapter(nb, "<nav>top</nav>")
+    >>> "<math" in page, "<nav>top</nav>" in page, "MathJax.js" in page
+    (True, True, False)
     """
     from nbconvert import HTMLExporter
 
@@ -258,6 +283,18 @@ def build_site(out_dir=None, chapters_dir=None, execute=True, jobs=2, progress=N
     -------
     pathlib.Path
         The index page.
+
+    Examples
+    --------
+    Rendering a one-chapter folder without executing it:
+
+    >>> import tempfile
+    >>> tmp = Path(tempfile.mkdtemp()); (tmp / "chapters").mkdir()
+    >>> nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("# Loops")])
+    >>> nbformat.write(nb, tmp / "chapters" / "01-loops.ipynb")
+    >>> index = build_site(tmp / "site", tmp / "chapters", execute=False, jobs=1)
+    >>> sorted(p.name for p in index.parent.iterdir()), "Loops" in index.read_text()
+    (['01-loops.html', 'index.html'], True)
     """
     out = Path(out_dir) if out_dir else ROOT / "build" / "site"
     out.mkdir(parents=True, exist_ok=True)
