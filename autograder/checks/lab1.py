@@ -192,6 +192,7 @@ def _check_classify(student, arm, label):
 def test_classify_public(student, rng):
     _check_classify(student, _arm(rng, zeta=float(rng.uniform(0.2, 0.8))), "a lightly damped arm")
     _check_classify(student, _arm(rng, zeta=float(rng.uniform(1.5, 3.0))), "a heavily damped arm")
+    _check_classify(student, _arm(rng, zeta=1.0 + 3e-9), "an arm designed for zeta = 1, which rounding moves slightly")
 
 
 @check("classify_damping", points=2, hidden=True)

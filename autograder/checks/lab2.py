@@ -104,12 +104,13 @@ def test_transform_hidden(student, rng):
 # B. inverse transform
 # ---------------------------------------------------------------------------------------------
 
-def _transform_function(rng):
+def _transform_function(rng, kinds=(0, 1, 2, 3)):
+    """A rational F(s) of one of four shapes; kinds 0 and 3 have a repeated pole."""
     a = _rational(rng, 1, 3)
     w = int(rng.integers(1, 5))
     n = int(rng.integers(2, 4))
     c = int(rng.integers(2, 6))
-    kind = int(rng.integers(0, 4))
+    kind = int(rng.choice(kinds))
     return [
         c / (s + a) ** n,
         c * (s + a) / ((s + a) ** 2 + w**2),
@@ -133,7 +134,8 @@ def test_inverse_public(student, rng):
 
 @check("inverse", points=2, hidden=True, timeout=30)
 def test_inverse_hidden(student, rng):
-    for _ in range(3):
+    _check_inverse(student, _transform_function(rng, kinds=(0, 3)))     # always one repeated pole
+    for _ in range(2):
         _check_inverse(student, _transform_function(rng))
 
 
@@ -193,6 +195,7 @@ def _check_residues(student, num, den):
 def test_residues_public(student, rng):
     _check_residues(student, [1], [1, 2, 1, 0])            # the notes' example, 1/(s (s + 1)^2)
     _check_residues(student, *_rational_function(rng, [2, 1]))
+    _check_residues(student, *_rational_function(rng, [3, 1]))      # a triple pole: (m - k)! is no longer 1
 
 
 @check("residues", points=3, hidden=True, timeout=30)
