@@ -1,6 +1,10 @@
 """The course's models, one module per topic.
 
 Modules: :mod:`closed_loop`, :mod:`direct_drive`, :mod:`laplace`, :mod:`latency`,
-:mod:`dc_motor`, :mod:`gearbox`, :mod:`flexible_joint`, :mod:`tendon_finger`.
+:mod:`dc_motor`, :mod:`gearbox`, :mod:`flexible_joint`, :mod:`tendon_finger`,
+:mod:`two_link_arm`, :mod:`roger`. Import the module you need (``from course.models import
+gearbox``); the package itself exports no names.
 Gains follow the convention ``u = -K x``.
 """
+
+__all__: list[str] = []

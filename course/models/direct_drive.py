@@ -50,6 +50,12 @@ class StepMetrics:
         Time of the largest value, in seconds.
     final_value : float
         The steady-state value the other metrics refer to.
+
+    Examples
+    --------
+    >>> m = StepMetrics(rise_time=1.2, overshoot=16.3, settling_time=5.0, peak_time=2.4, final_value=1.0)
+    >>> m.overshoot, m.as_dict()["peak_time"]
+    (16.3, 2.4)
     """
 
     rise_time: float
@@ -60,6 +66,11 @@ class StepMetrics:
 
     def as_dict(self):
         """Return the metrics as a plain ``dict`` (what the labs return).
+
+        Returns
+        -------
+        dict of str to float
+            Field name to value, in field order.
 
         Examples
         --------
@@ -139,6 +150,21 @@ def overshoot_for_damping(zeta):
 
     ``100 exp(-pi zeta / sqrt(1 - zeta^2))`` for ``0 <= zeta < 1``; 0 for ``zeta >= 1``.
 
+    Parameters
+    ----------
+    zeta : float
+        Damping ratio, ``>= 0``.
+
+    Returns
+    -------
+    float
+        Overshoot in percent of the final value.
+
+    Raises
+    ------
+    ValueError
+        If ``zeta`` is negative.
+
     Examples
     --------
     >>> round(overshoot_for_damping(0.5), 3)
@@ -217,6 +243,20 @@ class DirectDriveArm:
     def from_K_a(cls, K, a, J=1.0):
         """Build the arm from the loop constants ``K = A/J`` and ``a = B/J`` (inertia ``J``).
 
+        Parameters
+        ----------
+        K : float
+            Loop gain ``A/J`` in 1/s^2.
+        a : float
+            Damping per unit inertia ``B/J`` in 1/s.
+        J : float, optional
+            Armature inertia in kg m^2 (1 by default).
+
+        Returns
+        -------
+        DirectDriveArm
+            The arm with ``A = K J`` and ``B = a J``.
+
         Examples
         --------
         >>> DirectDriveArm.from_K_a(4.0, 1.0, J=0.5)
@@ -247,6 +287,11 @@ class DirectDriveArm:
     def open_loop(self):
         """Return the forward path ``G(s) = K / (s (s + a))`` from error to position.
 
+        Returns
+        -------
+        control.TransferFunction
+            ``K / (s^2 + a s)``.
+
         Examples
         --------
         >>> DirectDriveArm(1.0, 1.0, 2.0).open_loop().den[0][0].tolist()
@@ -256,6 +301,11 @@ class DirectDriveArm:
 
     def closed_loop(self):
         """Return ``theta_act/theta_ref = K / (s^2 + a s + K)`` (unity feedback).
+
+        Returns
+        -------
+        control.TransferFunction
+            Reference-to-position transfer function.
 
         Examples
         --------
@@ -267,6 +317,11 @@ class DirectDriveArm:
     def characteristic_polynomial(self):
         """Return ``[1, a, K]``, the coefficients of ``s^2 + a s + K``.
 
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+            Coefficients, highest power first.
+
         Examples
         --------
         >>> DirectDriveArm(2.0, 0.5, 1.0).characteristic_polynomial().tolist()
@@ -276,6 +331,11 @@ class DirectDriveArm:
 
     def poles(self):
         """Return the closed-loop poles, rightmost first.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2,), complex
+            The roots of ``s^2 + a s + K`` in rad/s, ordered by decreasing real part.
 
         Examples
         --------
@@ -291,6 +351,11 @@ class DirectDriveArm:
         ----------
         tol : float, optional
             ``|zeta - 1| <= tol`` counts as critically damped (default :data:`CLASSIFY_TOLERANCE`).
+
+        Returns
+        -------
+        str
+            The damping class, decided from the damping ratio with tolerance ``tol``.
 
         Examples
         --------
@@ -343,6 +408,11 @@ class DirectDriveArm:
         Returns
         -------
         StepMetrics
+
+        Parameters
+        ----------
+        n : int, optional
+            Number of samples of the simulated response.
 
         Examples
         --------

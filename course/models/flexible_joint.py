@@ -303,6 +303,16 @@ class FlexibleJoint:
     def table_12_1(cls, **changes):
         """The plant of the thesis's Table 12.1, optionally with some parameters changed.
 
+        Parameters
+        ----------
+        **changes
+            Parameters to override (``m``, ``b``, ``k``, ``d_q``, ``d_theta``), in the units of the class.
+
+        Returns
+        -------
+        FlexibleJoint
+            The Table 12.1 plant, with the changes applied.
+
         Examples
         --------
         >>> FlexibleJoint.table_12_1(k=0.6).k
@@ -312,6 +322,16 @@ class FlexibleJoint:
 
     def with_parameters(self, **changes):
         """A copy with some parameters changed (for a plant that differs from the design model).
+
+        Parameters
+        ----------
+        **changes
+            Parameters to override (``m``, ``b``, ``k``, ``d_q``, ``d_theta``).
+
+        Returns
+        -------
+        FlexibleJoint
+            A new plant; this one is unchanged (the class is frozen).
 
         Examples
         --------
@@ -361,6 +381,11 @@ class FlexibleJoint:
     def state_space(self):
         """Open-loop ``control.StateSpace`` with the full state as output.
 
+        Returns
+        -------
+        control.StateSpace
+            ``(A, B, I_4, 0)``: one torque input, the four states as outputs.
+
         Examples
         --------
         >>> FlexibleJoint.table_12_1().state_space().noutputs
@@ -370,6 +395,11 @@ class FlexibleJoint:
 
     def open_loop_poles(self):
         """Eigenvalues of ``A`` (one is zero: the joint can rest at any angle).
+
+        Returns
+        -------
+        numpy.ndarray of complex, shape (4,)
+            Eigenvalues of ``A`` in rad/s, ordered by :func:`sort_poles`.
 
         Examples
         --------
@@ -400,6 +430,16 @@ class FlexibleJoint:
 
     def closed_loop_poles(self, K):
         """Poles of this plant under ``u = -K x`` (sorted with :func:`sort_poles`).
+
+        Parameters
+        ----------
+        K : array_like, 4 gains
+            State-feedback gains of ``u = -K x``, for ``x = [q, q', theta, theta']``.
+
+        Returns
+        -------
+        numpy.ndarray of complex, shape (4,)
+            Eigenvalues of ``A - B K`` in rad/s.
 
         Examples
         --------
@@ -437,6 +477,16 @@ class FlexibleJoint:
 
     def characteristic_coefficients(self, K):
         """Numeric ``[c0, c1, c2, c3]`` of ``det(sI - A + B K)`` (closed form of the sympy result).
+
+        Parameters
+        ----------
+        K : array_like, 4 gains
+            State-feedback gains of ``u = -K x``, for ``x = [q, q', theta, theta']``.
+
+        Returns
+        -------
+        numpy.ndarray, shape (4,)
+            ``c0..c3`` of the monic polynomial ``s^4 + c3 s^3 + c2 s^2 + c1 s + c0``, lowest power first.
 
         Examples
         --------
@@ -540,6 +590,18 @@ class FlexibleJoint:
     def riccati_solution(self, Q, R):
         """The stabilising solution ``S`` of ``S A + A^T S - S B R^-1 B^T S + Q = 0`` (scipy).
 
+        Parameters
+        ----------
+        Q : array_like, shape (4, 4)
+            State cost (symmetric, positive semi-definite).
+        R : float or array_like, shape (1, 1)
+            Input cost (positive).
+
+        Returns
+        -------
+        numpy.ndarray, shape (4, 4)
+            The symmetric positive-definite solution ``S``; the LQR gain is ``R^-1 B^T S``.
+
         Examples
         --------
         >>> joint = FlexibleJoint.table_12_1()
@@ -552,6 +614,20 @@ class FlexibleJoint:
 
     def riccati_residual(self, S, Q, R):
         """Left-hand side of the algebraic Riccati equation for a candidate ``S`` (zero at the solution).
+
+        Parameters
+        ----------
+        S : array_like, shape (4, 4)
+            Candidate solution.
+        Q : array_like, shape (4, 4)
+            State cost.
+        R : float or array_like, shape (1, 1)
+            Input cost.
+
+        Returns
+        -------
+        numpy.ndarray, shape (4, 4)
+            ``S A + A^T S - S B R^-1 B^T S + Q``.
 
         Examples
         --------
@@ -683,6 +759,11 @@ class MassSpringDamper:
     def natural_frequency(self):
         """Undamped natural frequency of the uncontrolled system, sqrt(k/m) (rad/s).
 
+        Returns
+        -------
+        float
+            ``sqrt(k/m)`` in rad/s.
+
         Examples
         --------
         >>> MassSpringDamper(m=1.0, k=9.0).natural_frequency()
@@ -692,6 +773,11 @@ class MassSpringDamper:
 
     def damping_ratio(self):
         """Damping ratio of the uncontrolled system, d / (2 sqrt(k m)).
+
+        Returns
+        -------
+        float
+            ``d / (2 sqrt(k m))``, dimensionless.
 
         Examples
         --------
@@ -727,6 +813,16 @@ class MassSpringDamper:
     def closed_loop_A(self, K):
         """``A - B K`` for ``u = -K x``.
 
+        Parameters
+        ----------
+        K : array_like, 2 gains
+            Gains of ``u = -K x`` on position (N/m) and velocity (N s/m).
+
+        Returns
+        -------
+        numpy.ndarray, shape (2, 2)
+            The closed-loop state matrix.
+
         Examples
         --------
         >>> MassSpringDamper(m=1.0, k=1.0, d=0.0).closed_loop_A([3.0, 2.0])
@@ -739,6 +835,16 @@ class MassSpringDamper:
     def closed_loop_poles(self, K):
         """Sorted eigenvalues of :meth:`closed_loop_A`.
 
+        Parameters
+        ----------
+        K : array_like, 2 gains
+            Gains of ``u = -K x`` on position (N/m) and velocity (N s/m).
+
+        Returns
+        -------
+        numpy.ndarray of complex, shape (2,)
+            The closed-loop poles in rad/s, ordered by :func:`sort_poles`.
+
         Examples
         --------
         >>> MassSpringDamper(m=1.0, k=1.0, d=0.0).closed_loop_poles([0.0, 2.0]).real   # critically damped
@@ -748,6 +854,18 @@ class MassSpringDamper:
 
     def lqr_gains(self, Q, R):
         """LQR gains ``K`` (``u = -K x``) for state cost ``Q`` (2 x 2) and input cost ``R``.
+
+        Parameters
+        ----------
+        Q : array_like, shape (2, 2)
+            State cost (symmetric, positive semi-definite).
+        R : float or array_like, shape (1, 1)
+            Input cost (positive).
+
+        Returns
+        -------
+        numpy.ndarray, shape (2,)
+            The optimal gains ``K`` (python-control's ``lqr``).
 
         Examples
         --------
@@ -760,6 +878,18 @@ class MassSpringDamper:
 
     def riccati_solution(self, Q, R):
         """Stabilising solution of the algebraic Riccati equation (scipy).
+
+        Parameters
+        ----------
+        Q : array_like, shape (2, 2)
+            State cost (symmetric, positive semi-definite).
+        R : float or array_like, shape (1, 1)
+            Input cost (positive).
+
+        Returns
+        -------
+        numpy.ndarray, shape (2, 2)
+            The symmetric positive-definite solution ``S``.
 
         Examples
         --------
