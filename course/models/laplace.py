@@ -58,6 +58,12 @@ class LaplacePair:
         Its transform, function of :data:`s`.
     params : tuple of sympy.Symbol
         Parameters of the pair (``a``, ``omega``, ``n``); substitute numbers to specialise it.
+
+    Examples
+    --------
+    >>> p = LaplacePair("ramp", t, 1 / s**2)
+    >>> p.F, laplace_transform(p.f) == p.F
+    (s**(-2), True)
     """
 
     name: str
@@ -67,6 +73,17 @@ class LaplacePair:
 
     def subs(self, **values):
         """Return ``(f, F)`` with parameters replaced by ``values`` (keyed by symbol name).
+
+        Parameters
+        ----------
+        **values
+            Numbers (or expressions) for the pair's parameters, keyed by symbol name (``a``,
+            ``omega``, ``n``); names the pair does not have are ignored.
+
+        Returns
+        -------
+        f, F : sympy.Expr
+            The time function and its transform with the parameters substituted.
 
         Examples
         --------
@@ -100,6 +117,21 @@ TRANSFORM_PAIRS = (
 
 def pair(name):
     """Return the entry of :data:`TRANSFORM_PAIRS` called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The pair's ``name``, e.g. ``"damped sine"``.
+
+    Returns
+    -------
+    LaplacePair
+        The matching entry.
+
+    Raises
+    ------
+    KeyError
+        If no pair has that name (the message lists the known names).
 
     Examples
     --------
@@ -145,6 +177,12 @@ class LaplaceTheorem:
     sides : callable
         ``sides(f)`` returns ``(lhs, rhs)`` as explicit functions of :data:`s` for a concrete
         ``f(t)``; the theorem holds for that ``f`` when they are equal.
+
+    Examples
+    --------
+    >>> derivative = THEOREMS[0]
+    >>> derivative.name, derivative.check(sp.exp(-2 * t))
+    ('derivative', True)
     """
 
     name: str
@@ -153,6 +191,16 @@ class LaplaceTheorem:
 
     def check(self, f):
         """Return True when both sides agree for the concrete function ``f(t)``.
+
+        Parameters
+        ----------
+        f : sympy.Expr or str
+            A concrete function of :data:`t` whose transforms sympy can compute.
+
+        Returns
+        -------
+        bool
+            Whether ``lhs - rhs`` simplifies to zero.
 
         Examples
         --------
@@ -206,7 +254,23 @@ THEOREMS = (
 
 @dataclasses.dataclass(frozen=True)
 class PartialFractionTerm:
-    """One term ``coefficient / (s - pole)**power`` of a partial-fraction expansion."""
+    """One term ``coefficient / (s - pole)**power`` of a partial-fraction expansion.
+
+    Attributes
+    ----------
+    pole : sympy.Expr
+        The pole ``p`` (exact; complex for an oscillatory term).
+    power : int
+        The power ``k >= 1`` of ``(s - p)``.
+    coefficient : sympy.Expr
+        The residue-like coefficient ``c`` of the term.
+
+    Examples
+    --------
+    >>> term = PartialFractionTerm(pole=-2, power=1, coefficient=5)
+    >>> term.expr, inverse_laplace(term.expr)
+    (5/(s + 2), 5*exp(-2*t))
+    """
 
     pole: sp.Expr
     power: int
@@ -236,6 +300,12 @@ class PartialFractions:
         Polynomial part (zero when ``F`` is strictly proper).
     expr : sympy.Expr
         ``direct`` plus the sum of the terms.
+
+    Examples
+    --------
+    >>> pf = partial_fractions([1, 0, 0], [1, 1])
+    >>> pf.direct, pf.terms[0].coefficient
+    (s - 1, 1)
     """
 
     terms: tuple
@@ -244,6 +314,11 @@ class PartialFractions:
 
     def as_list(self):
         """Return the terms as ``[(pole, power, coefficient), ...]``.
+
+        Returns
+        -------
+        list of tuple
+            ``(pole, power, coefficient)`` of each term, in the order of :attr:`terms`.
 
         Examples
         --------
@@ -404,6 +479,16 @@ def inverse_laplace(F):
 def initial_value(F):
     """Return ``f(0+) = lim_{s -> oo} s F(s)`` (the initial-value theorem).
 
+    Parameters
+    ----------
+    F : sympy.Expr or str
+        A transform, function of :data:`s`.
+
+    Returns
+    -------
+    sympy.Expr
+        The limit (``oo`` when ``F`` is not strictly proper, as for an impulse).
+
     Examples
     --------
     >>> initial_value((s + 3) / (s**2 + 3 * s + 2))
@@ -418,6 +503,21 @@ def final_value(F):
     The theorem needs every pole of ``s F(s)`` in the open left half-plane; otherwise ``f`` has no
     limit (it grows or oscillates) and ``ValueError`` is raised rather than returning a misleading
     number.
+
+    Parameters
+    ----------
+    F : sympy.Expr or str
+        A transform, function of :data:`s`.
+
+    Returns
+    -------
+    sympy.Expr
+        ``lim_{s -> 0} s F(s)``.
+
+    Raises
+    ------
+    ValueError
+        If ``s F(s)`` has a pole with real part ``>= 0`` (checked numerically, to 1e-9).
 
     Examples
     --------
