@@ -20,7 +20,8 @@ def _loop(rng):
     """A forward path with an integrator and a lagging sensor H = k_s/(tau s + 1).
 
     The sensor gain differs from 1 so that forgetting H, or putting it in the numerator, changes
-    the answer; poles and zeros are small integers over a few tenths so the loop is well conditioned.
+    the answer; every value is rounded to two decimals and kept within a decade or so, so the
+    characteristic polynomial is well conditioned and its roots can be compared tightly.
     """
     K = round(float(rng.uniform(1.0, 8.0)), 2)
     z = round(float(rng.uniform(0.5, 4.0)), 2)
