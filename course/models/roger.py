@@ -87,6 +87,16 @@ def pd_torque(kp, kd, theta_ref, theta, theta_dot):
 def shoulder_position(arm):
     """Return the shoulder of ``arm`` ("left" or "right") in the body frame, in m.
 
+    Parameters
+    ----------
+    arm : {"left", "right"}
+        Which arm.
+
+    Returns
+    -------
+    tuple of float
+        ``(x, y)`` = ``(0, +SHOULDER_Y)`` for the left arm, ``(0, -SHOULDER_Y)`` for the right, m.
+
     Examples
     --------
     >>> shoulder_position("left")
@@ -97,6 +107,16 @@ def shoulder_position(arm):
 
 def eye_position(eye):
     """Return the pan axis of ``eye`` ("left" or "right") in the body frame, in m.
+
+    Parameters
+    ----------
+    eye : {"left", "right"}
+        Which eye.
+
+    Returns
+    -------
+    tuple of float
+        ``(x, y)`` = ``(0, +BASELINE)`` for the left eye, ``(0, -BASELINE)`` for the right, m.
 
     Examples
     --------
@@ -299,6 +319,19 @@ def eye_image(eye_xy, eye_theta, circles):
 def ball_pixel_centre(image, label=BALL):
     """Return the mean pixel coordinate (pixel centres at ``i + 0.5``) of ``label``, or None.
 
+    Parameters
+    ----------
+    image : array_like of int, shape (NPIXELS,)
+        A label image as made by :func:`eye_image`.
+    label : int, optional
+        The label to look for (:data:`BALL` by default).
+
+    Returns
+    -------
+    float or None
+        The mean image coordinate of the pixels with that label, in pixels from the image's
+        left edge; None when no pixel has it.
+
     Examples
     --------
     >>> img = np.zeros(128, dtype=np.int8); img[60:70] = BALL
@@ -313,6 +346,16 @@ def ball_pixel_centre(image, label=BALL):
 
 def pixel_to_angle(u):
     """Return the bearing (rad, from the optical axis) of image coordinate ``u``.
+
+    Parameters
+    ----------
+    u : float
+        Image coordinate in pixels from the image's edge (the optical axis is at ``NPIXELS / 2``).
+
+    Returns
+    -------
+    float
+        ``atan2(u - NPIXELS/2, FOCAL_LENGTH)`` in rad.
 
     Examples
     --------
@@ -329,6 +372,16 @@ def image_angle_error(image):
     the eye angle gives the eye setpoint that centres the ball. Off the axis the image
     of a wide ball is stretched on its outer side, so the centre of its pixels lies a
     little beyond its true bearing; the bias vanishes as the eye centres the ball.
+
+    Parameters
+    ----------
+    image : array_like of int, shape (NPIXELS,)
+        A label image of one eye.
+
+    Returns
+    -------
+    float or None
+        The bearing of the centre of the ball's pixels, rad; None when no ball pixel is seen.
 
     Examples
     --------
@@ -376,6 +429,16 @@ def triangulate(gamma_left, gamma_right, baseline=BASELINE):
 
 def choose_arm(x, y):
     """Return the arm ("left" or "right") whose shoulder is nearer to the point ``(x, y)``.
+
+    Parameters
+    ----------
+    x, y : float
+        The point in the body frame, m (only ``y`` matters: the shoulders sit at ``(0, +-SHOULDER_Y)``).
+
+    Returns
+    -------
+    str
+        ``"left"`` for ``y >= 0``, ``"right"`` otherwise.
 
     Examples
     --------
