@@ -37,6 +37,14 @@ class TwoLinkArm:
         Point masses at the elbow and at the hand, in kg.
     i1, i2 : float, optional
         Rotational inertia of each mass about itself, in kg m^2 (zero for ideal point masses).
+
+    Examples
+    --------
+    Roger's arm: 0.5 m links with 0.2 kg at the elbow and at the hand.
+
+    >>> arm = TwoLinkArm(l1=0.5, l2=0.5, m1=0.2, m2=0.2)
+    >>> arm.l1 + arm.l2, arm.i1
+    (1.0, 0.0)
     """
 
     l1: float
