@@ -405,14 +405,14 @@ class DirectDriveArm:
         The response comes from :meth:`step_response` on ``n`` samples; the final value is the
         loop's DC gain (1: the integrator in ``G`` removes the steady-state error).
 
-        Returns
-        -------
-        StepMetrics
-
         Parameters
         ----------
         n : int, optional
             Number of samples of the simulated response.
+
+        Returns
+        -------
+        StepMetrics
 
         Examples
         --------

@@ -146,26 +146,119 @@ class ExponentialTendon:
             raise ValueError(f"expected k0 > 0 and s_c > 0, got k0={self.k0}, s_c={self.s_c}")
 
     def force(self, s):
-        """Tendon force (N) at stretch ``s`` (m)."""
+        """Tendon force (N) at stretch ``s`` (m).
+
+        Parameters
+        ----------
+        s : float or array_like
+            Stretch in m (negative means slack-side compression of the law; the force is then
+            negative, down to ``-k0 s_c``).
+
+        Returns
+        -------
+        numpy.ndarray
+            Force in N, same shape as ``s``.
+
+        Examples
+        --------
+        >>> law = ExponentialTendon(k0=2000.0, s_c=2e-3)
+        >>> float(law.force(0.0)), bool(np.isclose(law.force(2e-3), 2000.0 * 2e-3 * (np.e - 1)))
+        (0.0, True)
+        """
         return self.k0 * self.s_c * np.expm1(np.asarray(s, dtype=float) / self.s_c)
 
     def stiffness(self, s):
-        """``d phi / d s`` (N/m) at stretch ``s``."""
+        """``d phi / d s`` (N/m) at stretch ``s``.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Stretch in m.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``k0 exp(s / s_c)`` in N/m, same shape as ``s``.
+
+        Examples
+        --------
+        >>> law = ExponentialTendon(k0=2000.0, s_c=2e-3)
+        >>> float(law.stiffness(0.0)), bool(np.isclose(law.stiffness(1e-3), law.stiffness_at_force(law.force(1e-3))))
+        (2000.0, True)
+        """
         return self.k0 * np.exp(np.asarray(s, dtype=float) / self.s_c)
 
     def stiffness_at_force(self, f):
-        """Stiffness (N/m) of a tendon carrying force ``f``."""
+        """Stiffness (N/m) of a tendon carrying force ``f``.
+
+        Parameters
+        ----------
+        f : float or array_like
+            Tendon force in N.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``k0 + f / s_c`` in N/m: the stiffness grows linearly with the force.
+
+        Examples
+        --------
+        >>> ExponentialTendon(k0=2000.0, s_c=2e-3).stiffness_at_force([0.0, 10.0])
+        array([2000., 7000.])
+        """
         return self.k0 + np.asarray(f, dtype=float) / self.s_c
 
     def stretch(self, f):
-        """Inverse law: the stretch (m) that gives force ``f`` (needs ``f > -k0 s_c``)."""
+        """Inverse law: the stretch (m) that gives force ``f`` (needs ``f > -k0 s_c``).
+
+        Parameters
+        ----------
+        f : float or array_like
+            Tendon force in N, ``> -k0 s_c``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``s_c log(1 + f / (k0 s_c))`` in m.
+
+        Raises
+        ------
+        ValueError
+            If a force is at or below ``-k0 s_c`` (no stretch gives it).
+
+        Examples
+        --------
+        >>> law = ExponentialTendon(k0=2000.0, s_c=2e-3)
+        >>> float(law.stretch(0.0)), bool(np.isclose(law.force(law.stretch(25.0)), 25.0))
+        (0.0, True)
+        """
         f = np.asarray(f, dtype=float)
         if np.any(f <= -self.k0 * self.s_c):
             raise ValueError(f"expected forces above {-self.k0 * self.s_c} N, got {f}")
         return self.s_c * np.log1p(f / (self.k0 * self.s_c))
 
     def energy(self, s):
-        """Elastic energy ``int_0^s phi`` (J) stored at stretch ``s``."""
+        """Elastic energy ``int_0^s phi`` (J) stored at stretch ``s``.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Stretch in m.
+
+        Returns
+        -------
+        numpy.ndarray
+            Stored energy in J, the integral of :meth:`force` from 0 to ``s``.
+
+        Examples
+        --------
+        The closed form agrees with numerical quadrature of the force:
+
+        >>> from scipy.integrate import quad
+        >>> law = ExponentialTendon(k0=2000.0, s_c=2e-3)
+        >>> bool(np.isclose(law.energy(1e-3), quad(law.force, 0.0, 1e-3)[0]))
+        True
+        """
         s = np.asarray(s, dtype=float)
         return self.k0 * self.s_c * (self.s_c * np.expm1(s / self.s_c) - s)
 
@@ -205,6 +298,14 @@ class TendonFinger:
         ``v`` of the tanh smoothing, rad/s.
     link_viscous : array_like, shape (n,)
         Joint viscous friction ``D_q``, Nm s/rad.
+
+    Examples
+    --------
+    The kit's finger (:func:`default_finger`): two antagonistic tendons on one joint.
+
+    >>> fg = default_finger()
+    >>> fg.m, fg.n, fg.P.ravel().tolist()
+    (2, 1, [0.005, -0.005])
     """
 
     motor_inertia: np.ndarray
@@ -253,29 +354,156 @@ class TendonFinger:
         return self.coupling
 
     def stretch(self, theta, q):
-        """Tendon stretches ``E theta - P q`` (m)."""
+        """Tendon stretches ``E theta - P q`` (m).
+
+        Parameters
+        ----------
+        theta : array_like, shape (m,)
+            Motor positions, rad.
+        q : array_like, shape (n,)
+            Joint positions, rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            Stretch of each tendon, m.
+
+        Examples
+        --------
+        Turning the joint by 0.01 rad with both motors at 0.01 rad relaxes one tendon and
+        stretches the other by ``2 r 0.01 = 1e-4`` m:
+
+        >>> bool(np.allclose(default_finger().stretch([0.01, 0.01], [0.01]), [0.0, 1e-4]))
+        True
+        """
         return self.pulley * np.asarray(theta, float) - self.coupling @ np.atleast_1d(np.asarray(q, float))
 
     def tendon_force(self, theta, q):
-        """Tendon forces ``phi(E theta - P q)`` (N)."""
+        """Tendon forces ``phi(E theta - P q)`` (N).
+
+        Parameters
+        ----------
+        theta : array_like, shape (m,)
+            Motor positions, rad.
+        q : array_like, shape (n,)
+            Joint positions, rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            Force in each tendon, N.
+
+        Examples
+        --------
+        >>> fg = default_finger()
+        >>> theta = fg.motor_positions_for_forces([20.0, 30.0], [0.1])
+        >>> fg.tendon_force(theta, [0.1]).round(9)
+        array([20., 30.])
+        """
         return self.tendon.force(self.stretch(theta, q))
 
     def motor_friction(self, theta_dot):
-        """Friction torque acting on the motors (opposes the motion), Nm."""
+        """Friction torque acting on the motors (opposes the motion), Nm.
+
+        Parameters
+        ----------
+        theta_dot : array_like, shape (m,)
+            Motor velocities, rad/s.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            ``-(d theta' + c tanh(theta' / v))`` for each motor, Nm.
+
+        Examples
+        --------
+        >>> fg = default_finger()
+        >>> w = np.array([1.0, -1.0])
+        >>> bool(np.all(fg.motor_friction(w) * w < 0)), bool(np.all(fg.motor_friction([0.0, 0.0]) == 0))
+        (True, True)
+        """
         w = np.asarray(theta_dot, float)
         return -(self.motor_viscous * w + self.motor_coulomb * np.tanh(w / self.coulomb_velocity))
 
     def motor_positions_for_forces(self, f, q):
-        """Motor positions at which the tendons carry forces ``f`` with the joints at ``q``."""
+        """Motor positions at which the tendons carry forces ``f`` with the joints at ``q``.
+
+        Parameters
+        ----------
+        f : array_like, shape (m,)
+            Wanted tendon forces, N (each above ``-k0 s_c``).
+        q : array_like, shape (n,)
+            Joint positions, rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            Motor positions ``E^-1 (phi^-1(f) + P q)``, rad.
+
+        Examples
+        --------
+        With no force the tendons are just taut, so the motors follow the joint through the pulleys:
+
+        >>> default_finger().motor_positions_for_forces([0.0, 0.0], [0.2]).round(12)
+        array([ 0.2, -0.2])
+        """
         return (self.tendon.stretch(f) + self.coupling @ np.atleast_1d(np.asarray(q, float))) / self.pulley
 
     def joint_stiffness(self, f):
-        """Mechanical joint stiffness ``P^T diag(phi') P`` (Nm/rad) with tendon forces ``f``, motors held."""
+        """Mechanical joint stiffness ``P^T diag(phi') P`` (Nm/rad) with tendon forces ``f``, motors held.
+
+        Parameters
+        ----------
+        f : float or array_like, shape (m,)
+            Tendon forces, N (a scalar means the same force in every tendon).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n, n)
+            Joint stiffness, Nm/rad.
+
+        Examples
+        --------
+        Two tendons at 40 N on 5 mm pulleys: ``2 r^2 (k0 + f / s_c)`` with ``k0 = 2100`` N/m, ``s_c = 2`` mm:
+
+        >>> fg = default_finger()
+        >>> bool(np.isclose(fg.joint_stiffness(40.0)[0, 0], 2 * 0.005**2 * (2100.0 + 40.0 / 2e-3)))
+        True
+        """
         Kt = np.diag(np.broadcast_to(self.tendon.stiffness_at_force(f), (self.m,)))
         return self.coupling.T @ Kt @ self.coupling
 
     def accelerations(self, theta, q, theta_dot, q_dot, tau_m, tau_ext=0.0):
-        """Return ``(theta'', q'')`` of eqs. 11.1-11.2 for motor torques ``tau_m``."""
+        """Return ``(theta'', q'')`` of eqs. 11.1-11.2 for motor torques ``tau_m``.
+
+        Parameters
+        ----------
+        theta, q : array_like
+            Motor (shape (m,)) and joint (shape (n,)) positions, rad.
+        theta_dot, q_dot : array_like
+            Motor and joint velocities, rad/s.
+        tau_m : array_like, shape (m,)
+            Motor torques, Nm.
+        tau_ext : float or array_like, shape (n,), optional
+            External torque on the joints, Nm.
+
+        Returns
+        -------
+        theta_ddot : numpy.ndarray, shape (m,)
+            Motor accelerations, rad/s^2.
+        q_ddot : numpy.ndarray, shape (n,)
+            Joint accelerations, rad/s^2.
+
+        Examples
+        --------
+        Holding both tendons at 20 N takes a motor torque ``r f`` each, and the joint stays put:
+
+        >>> fg = default_finger()
+        >>> theta = fg.motor_positions_for_forces([20.0, 20.0], [0.0])
+        >>> theta_dd, q_dd = fg.accelerations(theta, [0.0], [0.0, 0.0], [0.0], fg.pulley * 20.0)
+        >>> bool(np.abs(theta_dd).max() < 1e-6), bool(abs(q_dd[0]) < 1e-6)
+        (True, True)
+        """
         f = self.tendon_force(theta, q)
         theta_dd = (-self.pulley * f + np.asarray(tau_m, float) + self.motor_friction(theta_dot)) / self.motor_inertia
         rhs = self.coupling.T @ f + np.atleast_1d(tau_ext) - self.link_viscous * np.atleast_1d(q_dot)
@@ -319,6 +547,24 @@ def default_finger():
 
 def pretension_for_joint_stiffness(finger, k_joint):
     """Pretension (N, equal in every tendon) that gives the joint stiffness ``k_joint`` (single joint).
+
+    Parameters
+    ----------
+    finger : TendonFinger
+        A single-joint finger.
+    k_joint : float
+        Wanted joint stiffness, Nm/rad.
+
+    Returns
+    -------
+    float
+        The pretension scale ``alpha`` in N: the tendon forces are ``alpha h`` with ``h`` from
+        :func:`positive_null_vector`.
+
+    Raises
+    ------
+    ValueError
+        If the finger has more than one joint.
 
     Examples
     --------
@@ -535,10 +781,26 @@ def force_gains_for_bandwidth(finger, omega, zeta=0.7, pretension=_NOMINAL_PRETE
 
     From ``B s^2 + r Kd s + r (r phi' + Kp) = 0``.
 
+    Parameters
+    ----------
+    finger : TendonFinger
+        The finger.
+    omega : float
+        Wanted natural frequency of each force loop, rad/s.
+    zeta : float, optional
+        Wanted damping ratio.
+    pretension : float, optional
+        Pretension (N) at which the tendon stiffness ``phi'`` is evaluated.
+
     Returns
     -------
     (numpy.ndarray, numpy.ndarray)
         ``Kp`` (N/rad) and ``Kd`` (N s/rad), one per tendon.
+
+    Raises
+    ------
+    ValueError
+        If ``omega`` is so low that ``Kp`` would not be positive (the tendon alone is already faster).
 
     Examples
     --------
@@ -557,6 +819,15 @@ def force_gains_for_bandwidth(finger, omega, zeta=0.7, pretension=_NOMINAL_PRETE
 
 def impedance_gains(finger, stiffness, zeta=0.3):
     """Impedance damping for a stiffness: ``Kd_imp = 2 zeta sqrt(Kp_imp M)`` (single joint).
+
+    Parameters
+    ----------
+    finger : TendonFinger
+        A single-joint finger (its link inertia is used).
+    stiffness : float
+        Wanted joint stiffness ``Kp_imp``, Nm/rad.
+    zeta : float, optional
+        Wanted damping ratio of the link.
 
     Returns
     -------
@@ -594,6 +865,17 @@ class FingerController:
         ``theta'`` alone; with a moving link the pure motor damping of eq. 11.3 also brakes the link.
     torque_limit : float, optional
         Motor torque saturation, Nm.
+
+    Examples
+    --------
+    At rest on its target the cascade asks each tendon for the pretension, and each motor
+    holds it with ``r f`` (friction compensation is zero at rest):
+
+    >>> fg = default_finger()
+    >>> ctrl = FingerController(fg, *force_gains_for_bandwidth(fg, 300.0))
+    >>> x0 = ctrl.equilibrium()
+    >>> ctrl.desired_forces(x0, 0.0).round(9), ctrl.motor_torque_for_position(x0, 0.0).round(9)
+    (array([20., 20.]), array([0.1, 0.1]))
     """
 
     finger: TendonFinger
@@ -608,7 +890,27 @@ class FingerController:
     torque_limit: float | None = None
 
     def motor_torque_for_forces(self, x, f_des):
-        """Motor torques that drive the tendon forces to ``f_des`` (state ``x = [theta, q, theta', q']``)."""
+        """Motor torques that drive the tendon forces to ``f_des`` (state ``x = [theta, q, theta', q']``).
+
+        Parameters
+        ----------
+        x : array_like, shape (2(m+n),)
+            State ``[theta, q, theta', q']``.
+        f_des : array_like, shape (m,)
+            Wanted tendon forces, N.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            Motor torques, Nm (clipped to ``torque_limit`` when one is set).
+
+        Examples
+        --------
+        >>> fg = default_finger()
+        >>> ctrl = FingerController(fg, *force_gains_for_bandwidth(fg, 300.0), torque_limit=0.05)
+        >>> ctrl.motor_torque_for_forces(ctrl.equilibrium(), [20.0, 20.0])
+        array([0.05, 0.05])
+        """
         fg = self.finger
         m, n = fg.m, fg.n
         theta, q, theta_dot, q_dot = x[:m], x[m:m + n], x[m + n:2 * m + n], x[2 * m + n:]
@@ -624,18 +926,82 @@ class FingerController:
         return tau
 
     def desired_forces(self, x, q_des):
-        """Tendon forces asked by the impedance law for the joint target ``q_des``."""
+        """Tendon forces asked by the impedance law for the joint target ``q_des``.
+
+        Parameters
+        ----------
+        x : array_like, shape (2(m+n),)
+            State ``[theta, q, theta', q']``.
+        q_des : float or array_like, shape (n,)
+            Joint target, rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            Tendon forces, N: the impedance torque spread by :func:`tendon_forces` on top of the pretension.
+
+        Examples
+        --------
+        A target 0.1 rad away asks ``Kp_imp 0.1 = 1e-4`` Nm, i.e. +-0.01 N on the two 5 mm pulleys:
+
+        >>> fg = default_finger()
+        >>> ctrl = FingerController(fg, *force_gains_for_bandwidth(fg, 300.0), Kp_imp=1e-3)
+        >>> ctrl.desired_forces(ctrl.equilibrium(), 0.1).round(9)
+        array([20.01, 19.99])
+        """
         fg = self.finger
         m, n = fg.m, fg.n
         tau = impedance_torque(x[m:m + n], x[2 * m + n:], q_des, self.Kp_imp, self.Kd_imp)
         return tendon_forces(tau, fg.P, self.pretension)
 
     def motor_torque_for_position(self, x, q_des):
-        """Motor torques of the full cascade: impedance -> tendon forces -> force control."""
+        """Motor torques of the full cascade: impedance -> tendon forces -> force control.
+
+        Parameters
+        ----------
+        x : array_like, shape (2(m+n),)
+            State ``[theta, q, theta', q']``.
+        q_des : float or array_like, shape (n,)
+            Joint target, rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            Motor torques, Nm.
+
+        Examples
+        --------
+        >>> fg = default_finger()
+        >>> ctrl = FingerController(fg, *force_gains_for_bandwidth(fg, 300.0))
+        >>> x0 = ctrl.equilibrium()
+        >>> bool(np.allclose(ctrl.motor_torque_for_position(x0, 0.1),
+        ...                  ctrl.motor_torque_for_forces(x0, ctrl.desired_forces(x0, 0.1))))
+        True
+        """
         return self.motor_torque_for_forces(x, self.desired_forces(x, q_des))
 
     def equilibrium(self, q0=0.0):
-        """State at rest with the joints at ``q0`` and the tendons at the pretension."""
+        """State at rest with the joints at ``q0`` and the tendons at the pretension.
+
+        Parameters
+        ----------
+        q0 : float or array_like, shape (n,), optional
+            Joint positions, rad.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2(m+n),)
+            ``[theta, q, theta', q']`` with the motor positions of :meth:`TendonFinger.motor_positions_for_forces`
+            and zero velocities.
+
+        Examples
+        --------
+        >>> fg = default_finger()
+        >>> ctrl = FingerController(fg, *force_gains_for_bandwidth(fg, 300.0))
+        >>> x0 = ctrl.equilibrium(0.2)
+        >>> x0.shape, float(x0[2]), fg.tendon_force(x0[:2], x0[2:3]).round(9)
+        ((6,), 0.2, array([20., 20.]))
+        """
         fg = self.finger
         q0 = np.broadcast_to(np.asarray(q0, float), (fg.n,))
         f0 = self.pretension * positive_null_vector(fg.P)
@@ -705,6 +1071,16 @@ def boundary_layer_poles(ctrl):
 
     Roots of ``B s^2 + (E Kd + D - D_hat) s + (E K_t E + E Kp)``, ``K_t = diag(phi')``.
 
+    Parameters
+    ----------
+    ctrl : FingerController
+        The finger and its force and impedance gains.
+
+    Returns
+    -------
+    numpy.ndarray of complex, shape (2m,)
+        The fast poles, rad/s.
+
     Examples
     --------
     >>> fg = default_finger()
@@ -729,6 +1105,16 @@ def reduced_poles(ctrl):
 
     Roots of ``M s^2 + (Kd_imp + D_q) s + Kp_imp`` (eq. 11.15 plus the joint friction).
 
+    Parameters
+    ----------
+    ctrl : FingerController
+        The finger and its force and impedance gains.
+
+    Returns
+    -------
+    numpy.ndarray of complex, shape (2n,)
+        The slow poles, rad/s.
+
     Examples
     --------
     >>> fg = default_finger()
@@ -745,6 +1131,16 @@ def reduced_poles(ctrl):
 
 def time_scale_ratio(ctrl):
     """``1/epsilon``: slowest force-loop pole over fastest link-loop pole (magnitudes).
+
+    Parameters
+    ----------
+    ctrl : FingerController
+        The finger and its force and impedance gains.
+
+    Returns
+    -------
+    float
+        ``min |fast pole| / max |slow pole|``; the reduction is trustworthy when it is large.
 
     Examples
     --------
@@ -824,6 +1220,17 @@ def force_lyapunov(finger, theta, theta_dot, theta_des, Kp, q=0.0):
     ``e = theta - theta_des``. Along the link-held loop with desired-force feedforward and exact
     friction compensation ``V' = -theta'^T E Kd theta'``.
 
+    Parameters
+    ----------
+    finger : TendonFinger
+        The finger.
+    theta, theta_dot, theta_des : array_like, shape (m,)
+        Motor positions (rad), velocities (rad/s) and desired positions (rad).
+    Kp : float or array_like, shape (m,)
+        Force loop position gain, N/rad.
+    q : float or array_like, shape (n,), optional
+        Joint positions (held), rad.
+
     Returns
     -------
     float
@@ -847,6 +1254,22 @@ def force_lyapunov(finger, theta, theta_dot, theta_des, Kp, q=0.0):
 def impedance_lyapunov(M, Kp_imp, q, q_dot, q_des=0.0):
     """Lyapunov function of the impedance loop (eq. 11.11): ``1/2 q'^T M q' + 1/2 e^T Kp_imp e``.
 
+    Parameters
+    ----------
+    M : array_like
+        Link inertia, kg m^2 (scalar, diagonal or n x n).
+    Kp_imp : array_like
+        Impedance stiffness, Nm/rad (scalar, diagonal or n x n).
+    q, q_dot : array_like, shape (n,)
+        Joint positions (rad) and velocities (rad/s).
+    q_des : float or array_like, shape (n,), optional
+        Joint target, rad.
+
+    Returns
+    -------
+    float
+        ``V`` in J.
+
     Examples
     --------
     >>> impedance_lyapunov([[2.0]], 4.0, [1.0], [1.0])
@@ -868,6 +1291,11 @@ def force_error_matrix(Bf, Kp_f, Kd_f, m=None):
         Scalars, diagonals or m x m matrices.
     m : int, optional
         Number of tendons; inferred from the first non-scalar argument, else 1.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2m, 2m)
+        ``[[0, I], [-Bf^-1 Kp_f, -Bf^-1 Kd_f]]``.
 
     Examples
     --------
@@ -907,6 +1335,20 @@ def cascade_W(Kd_imp, P, G):
 
 def printed_W(Kd_imp, P, G):
     """``W`` exactly as eq. 11.21 prints it, with ``-G`` in the lower block (kept for the errata).
+
+    Parameters
+    ----------
+    Kd_imp : array_like, shape (n, n)
+        Impedance damping (scalar or diagonal allowed).
+    P : array_like, shape (m, n)
+        Coupling matrix.
+    G : array_like, shape (m, m)
+        The weight of the force error in the Lyapunov function (scalar or diagonal allowed).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n+m, n+m)
+        ``[[Kd_imp, P^T/2], [P/2, -G]]``.
 
     Examples
     --------
@@ -991,6 +1433,17 @@ def cascade_system(M, Kp_imp, Kd_imp, P, Bf, Kp_f, Kd_f):
 
     ``M q'' + Kd_imp q' + Kp_imp q = -P^T e`` and ``B_f e'' + Kd_f e' + Kp_f e = 0`` with
     ``e = f_des - f_t``; state ``z = [q, q', e, e']``.
+
+    Parameters
+    ----------
+    M : array_like
+        Link inertia (n x n; scalar or diagonal allowed), kg m^2.
+    Kp_imp, Kd_imp : array_like
+        Impedance stiffness (Nm/rad) and damping (Nm s/rad).
+    P : array_like, shape (m, n)
+        Coupling matrix, m/rad.
+    Bf, Kp_f, Kd_f : array_like
+        Inertia, stiffness and damping of the force-error dynamics (m x m; scalars or diagonals allowed).
 
     Returns
     -------
@@ -1303,9 +1756,35 @@ def fastest_stable_force_loop(finger, k_imp=4e-3, pretension=_NOMINAL_PRETENSION
 
     Bisection on :func:`sampled_spectral_radius` = 1 (impedance from :func:`impedance_gains`).
 
+    Parameters
+    ----------
+    finger : TendonFinger
+        The finger.
+    k_imp : float, optional
+        Impedance stiffness, Nm/rad (its damping from :func:`impedance_gains`).
+    pretension : float, optional
+        Pretension, N.
+    zeta : float, optional
+        Damping ratio of the force loops.
+    sample_time : float, optional
+        Control sample time, s.
+    delay_samples : int, optional
+        Delay in whole samples.
+    bounds : tuple of float, optional
+        ``(low, high)`` bracket of bandwidths searched, rad/s.
+
     Returns
     -------
     float
+
+    Raises
+    ------
+    ValueError
+        If the loop is already unstable at the lower bound.
+
+    Notes
+    -----
+    Returns the upper bound itself when the loop is still stable there.
 
     Examples
     --------
