@@ -8,6 +8,7 @@ name files and database rows, and are never passed to a shell.
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import html
 import io
@@ -185,8 +186,64 @@ def _cell_scores(result, cells):
     return scores
 
 
+class GradebookWriter:
+    """Writes scores into nbgrader's ``out/gradebook.db`` through nbgrader's API, from one thread.
+
+    Opening a gradebook is slow (nbgrader checks the schema), so one writer stays open for a
+    whole run; :meth:`write` is idempotent (it sets each grade cell's score).
+    """
+
+    def __init__(self, out, lab, cells_spec):
+        from nbgrader.api import Gradebook, MissingEntry
+
+        # nbgrader runs the `alembic` script of its own environment when it creates a database
+        bindir = str(Path(sys.executable).parent)
+        if bindir not in os.environ.get("PATH", "").split(os.pathsep):
+            os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
+        self.lab, (self.nb_name, self.cells) = lab, cells_spec
+        self._missing = MissingEntry
+        with self._quiet():
+            self.gb = Gradebook(f"sqlite:///{Path(out).resolve() / 'gradebook.db'}")
+            self.gb.update_or_create_assignment(lab)
+            self.gb.update_or_create_notebook(self.nb_name, lab)
+            for grade_id, points, _names in self.cells:
+                self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
+                                                    cell_type="code")
+            self.gb.db.commit()
+
+    @staticmethod
+    @contextlib.contextmanager
+    def _quiet():
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # nbgrader's SQLAlchemy use warns about its own sessions
+            yield
+
+    def write(self, results):
+        """Record every result in ``results`` (a list of result records) and commit."""
+        gb, lab = self.gb, self.lab
+        with self._quiet():
+            for rec in results:
+                sid = rec["student_id"]
+                gb.update_or_create_student(sid)
+                try:
+                    gb.find_submission(lab, sid)
+                except self._missing:
+                    gb.add_submission(lab, sid)
+                scores = _cell_scores(rec, self.cells)
+                for grade_id, _points, _names in self.cells:
+                    grade = gb.find_grade(grade_id, self.nb_name, lab, sid)
+                    grade.auto_score = float(scores.get(grade_id, 0.0))
+                    grade.needs_manual_grade = False
+            gb.db.commit()
+
+    def close(self):
+        self.gb.close()
+
+
 def sync_gradebook(out, lab, results, cells_spec, only=None):
-    """Record scores in nbgrader's ``out/gradebook.db`` through nbgrader's API (idempotent).
+    """Record scores in nbgrader's ``out/gradebook.db`` (idempotent).
 
     Parameters
     ----------
@@ -199,39 +256,56 @@ def sync_gradebook(out, lab, results, cells_spec, only=None):
     only : iterable of str, optional
         Limit to these student ids.
     """
-    from nbgrader.api import Gradebook, MissingEntry
-
-    # nbgrader runs the `alembic` script of its own environment to check the database schema
-    bindir = str(Path(sys.executable).parent)
-    if bindir not in os.environ.get("PATH", "").split(os.pathsep):
-        os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
-    nb_name, cells = cells_spec
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        _sync(Gradebook, MissingEntry, out, lab, results, nb_name, cells, only)
+    writer = GradebookWriter(out, lab, cells_spec)
+    try:
+        writer.write([results[sid] for sid in sorted(only if only is not None else results)])
+    finally:
+        writer.close()
 
 
-def _sync(Gradebook, MissingEntry, out, lab, results, nb_name, cells, only):
-    with Gradebook(f"sqlite:///{Path(out).resolve() / 'gradebook.db'}") as gb:
-        gb.update_or_create_assignment(lab)
-        gb.update_or_create_notebook(nb_name, lab)
-        for grade_id, points, _names in cells:
-            gb.update_or_create_grade_cell(grade_id, nb_name, lab, max_score=float(points), cell_type="code")
-        for sid in sorted(only if only is not None else results):
-            rec = results[sid]
-            gb.update_or_create_student(sid)
-            try:
-                gb.find_submission(lab, sid)
-            except MissingEntry:
-                gb.add_submission(lab, sid)
-            scores = _cell_scores(rec, cells)
-            for grade_id, _points, _names in cells:
-                grade = gb.find_grade(grade_id, nb_name, lab, sid)
-                grade.auto_score = float(scores.get(grade_id, 0.0))
-                grade.needs_manual_grade = False
-        gb.db.commit()
+class _GradebookThread(threading.Thread):
+    """Keeps the gradebook up to date while grading runs: resumed results first, then each new one."""
+
+    def __init__(self, out, lab, cells_spec, resumed):
+        super().__init__(daemon=True)
+        import queue
+
+        self.args_ = (out, lab, cells_spec)
+        self.queue = queue.Queue()
+        self.resumed = resumed
+        self.error = None
+
+    def run(self):
+        import queue
+
+        try:
+            writer = GradebookWriter(*self.args_)
+        except Exception as exc:  # reported by finish(); the result files stay the source of truth
+            self.error = exc
+            return
+        try:
+            if self.resumed:
+                writer.write(self.resumed)
+            done = False
+            while not done:
+                batch = [self.queue.get()]
+                while True:
+                    try:
+                        batch.append(self.queue.get_nowait())
+                    except queue.Empty:
+                        break
+                done = batch[-1] is None
+                writer.write([r for r in batch if r is not None])
+        except Exception as exc:
+            self.error = exc
+        finally:
+            writer.close()
+
+    def finish(self):
+        self.queue.put(None)
+        self.join()
+        if self.error is not None:
+            raise self.error
 
 
 # --------------------------------------------------------------------------------------------
@@ -313,9 +387,7 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
     # derived files of results written before an interruption; the gradebook (slow to open) is
     # brought up to date in the background while the zygote imports its libraries
     write_grades_csv(out, results)
-    resumed = [sid for sid, _ in subs if sid in results]
-    gb_thread = threading.Thread(target=sync_gradebook, args=(out, lab, dict(results), cells_spec, resumed),
-                                 daemon=True)
+    gb_thread = _GradebookThread(out, lab, cells_spec, [results[sid] for sid, _ in subs if sid in results])
     gb_thread.start()
     bar = _progress(len(subs), skipped, progress)
     lock = threading.Lock()
@@ -330,6 +402,7 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
         with lock:
             results[sid] = result
             new.append(sid)
+            gb_thread.queue.put(result)
             if bar is not None:
                 bar.update(1)
 
@@ -347,8 +420,8 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
         grader.close()
     if bar is not None:
         bar.close()
-    gb_thread.join()
-    _finish_derived(out, lab, results, cells_spec, new)
+    gb_thread.finish()
+    write_grades_csv(out, results)
     if lost:
         log(f"{len(lost)} submission(s) were not graded because a grading process died; run again to grade them")
     return {"graded": len(new), "skipped": skipped, "results": results, "lost": lost}
@@ -441,12 +514,6 @@ def _dispatch(workers, todo, record):
 
 def _name(path):
     return path.name if path is not None else None
-
-
-def _finish_derived(out, lab, results, cells_spec, ids):
-    write_grades_csv(out, results)
-    if ids:
-        sync_gradebook(out, lab, results, cells_spec, only=ids)
 
 
 def _run_dask(address, lab, root, todo, load, record, limits, use_bwrap, jobs):

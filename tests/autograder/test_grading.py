@@ -145,3 +145,12 @@ def test_student_id_seeds_the_notebook_and_is_only_data(grader):
         FULL, "import os\ndef dc_gain(num, den):\n    return os.environ['COURSE_STUDENT_ID']\n")), None)
     assert "Ελένη" in json.dumps(msg, ensure_ascii=False)
     assert not Path("/tmp/pwned").exists()
+
+
+def test_without_bubblewrap_the_result_says_so():
+    with Grader("toylab", TOY, jobs=1, limits=LIMITS, use_bwrap=False) as g:
+        res = g.grade("ana", synth.to_bytes(FULL))
+        crash = g.grade("ben", synth.to_bytes(synth.append(FULL, "import os\nos._exit(1)")))
+    assert res["sandbox"] == "rlimits" and res["sandbox_detail"]["in_bwrap"] is False
+    assert res["sandbox_detail"]["rlimits"] is True
+    assert res["score"] == crash["score"] == 6.0
