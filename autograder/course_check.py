@@ -20,7 +20,7 @@ import time
 import warnings
 from pathlib import Path
 
-from autograder import framework, release, runner
+from autograder import framework, runner
 
 __all__ = ["Mutant", "read_mutant", "check_lab", "format_report"]
 
@@ -229,6 +229,8 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
             violations.append(f"released notebook scores {r_score:g} (should be 0); passing: {', '.join(passed)}")
     # --- labs/ is what release generates
     if compare_release:
+        from autograder import release
+
         try:
             files = release.generate_lab(lab, root)
         except release.ReleaseError as exc:

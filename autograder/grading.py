@@ -127,14 +127,20 @@ class Grader:
                  slot_base=0):
         self.lab = lab
         self.root = Path(root or runner.course_root()).resolve()
-        self.module = runner.load_checks(lab, self.root)
-        self.max_score = runner.max_score(self.module)
         self.limits = limits or Limits()
         self.jobs = max(1, int(jobs or os.cpu_count() or 1))
         hide = [self.root / "solutions", self.root / "autograder" / "checks", self.root / "autograder" / "mutants",
                 self.root / ".git", self.root / "gradebook.db"] + [Path(h) for h in hide]
         self._owns_sandbox = sandbox is None
+        # the zygote starts first: its imports run while this process loads the checks
         self.sandbox = sandbox or Sandbox(labs_dir=self.root / "labs" / lab, hide=hide, use_bwrap=use_bwrap)
+        try:
+            self.module = runner.load_checks(lab, self.root)
+        except BaseException:
+            if self._owns_sandbox:
+                self.sandbox.close()
+            raise
+        self.max_score = runner.max_score(self.module)
         import scipy.optimize  # noqa: F401  (used by expect_close(sort="complex"); import while the zygote starts)
         self._slots = queue.Queue()
         for i in range(self.jobs):

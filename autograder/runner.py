@@ -63,8 +63,6 @@ def read_notebook(source):
     NotebookError
         With a message saying what is wrong (empty, not JSON, not a notebook, no code cells).
     """
-    import nbformat
-
     if isinstance(source, (bytes, bytearray)):
         data = bytes(source)
     else:
@@ -85,12 +83,15 @@ def read_notebook(source):
     if not isinstance(raw, dict) or "nbformat" not in raw:
         raise NotebookError("the file is JSON but not a Jupyter notebook (no 'nbformat' field)")
     if raw.get("nbformat") == 4 and isinstance(raw.get("cells"), list):
-        # current format: take the structure as it is (schema validation costs more than grading a cell)
+        # current format: take the structure as it is (schema validation costs more than grading a cell,
+        # and importing nbformat's validator costs seconds), so it is read as plain JSON
         for cell in raw["cells"]:
             if isinstance(cell, dict) and isinstance(cell.get("source"), list):
                 cell["source"] = "".join(str(s) for s in cell["source"])
-        nb = nbformat.from_dict(raw)
+        nb = Node.wrap(raw)
     else:
+        import nbformat
+
         try:
             nb = nbformat.reads(text, as_version=4)
         except Exception as exc:
@@ -101,6 +102,27 @@ def read_notebook(source):
     if not any(isinstance(c, dict) and c.get("cell_type") == "code" for c in cells):
         raise NotebookError("the notebook has no code cells")
     return nb
+
+
+class Node(dict):
+    """A dict whose keys read as attributes, like nbformat's NotebookNode (without importing nbformat)."""
+
+    def __getattr__(self, name):
+        try:
+            return self[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __setattr__(self, name, value):
+        self[name] = value
+
+    @classmethod
+    def wrap(cls, value):
+        if isinstance(value, dict):
+            return cls((k, cls.wrap(v)) for k, v in value.items())
+        if isinstance(value, list):
+            return [cls.wrap(v) for v in value]
+        return value
 
 
 def _is_test_cell(cell):

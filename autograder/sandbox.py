@@ -47,7 +47,7 @@ MS_RDONLY, MS_REMOUNT, MS_BIND = 1, 32, 4096
 PR_SET_PDEATHSIG, PR_SET_NO_NEW_PRIVS = 1, 38
 UID_BASE = 61000  # one unprivileged uid per worker slot, so RLIMIT_NPROC counts only that slot
 PRELOAD = ("numpy", "scipy", "scipy.signal", "scipy.linalg", "scipy.optimize", "scipy.integrate", "control",
-           "matplotlib", "matplotlib.pyplot", "sympy", "nbformat", "pymunk", "course", "sim",
+           "matplotlib", "matplotlib.pyplot", "sympy", "pymunk", "course", "sim",
            "autograder.runner", "autograder.plain", "autograder.notebook")
 _FRAME = struct.Struct(">IB")
 MAX_FRAME = 96 << 20
