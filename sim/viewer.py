@@ -97,8 +97,7 @@ def render_surface(surface, scene, view, status=""):
 
     Examples
     --------
-    >>> import os; os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-    '1'
+    >>> import os; _ = os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     >>> import pygame
     >>> from sim.direct_drive import DirectDriveScene
     >>> surface = pygame.Surface((100, 100))

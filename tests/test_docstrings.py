@@ -12,6 +12,7 @@ sections it does not repeat: the contract is written once, on the base. A name a
 one of the checked modules is checked where it is defined. The test for a module lists every offender at once.
 """
 import dataclasses
+import functools
 import importlib
 import inspect
 import pkgutil
@@ -26,12 +27,13 @@ import sim
 COURSE_TOP_LEVEL = ["seeding", "site", "sample_class", "errata", "labtools", "notebook_authoring"]
 
 
+@functools.lru_cache(maxsize=None)
 def _module_names():
     names = [course.models.__name__, sim.__name__]
     for pkg in (course.models, sim):
         names += [info.name for info in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + ".")]
     names += [f"course.{name}" for name in COURSE_TOP_LEVEL]
-    return sorted(names)
+    return tuple(sorted(names))
 
 
 _HEADER = re.compile(r"^(?P<title>[A-Z][A-Za-z ]*)\n(?P<rule>-{3,})$", re.MULTILINE)
@@ -239,3 +241,17 @@ def test_checker_looks_at_constructor_and_methods():
     problems = class_problems(_Undocumented)
     assert any(p.startswith("constructor:") and "x" in p for p in problems), problems
     assert "method method: no docstring" in problems
+
+
+def test_checker_fails_a_module_without_all_and_lists_every_offender():
+    import types
+
+    bare = types.ModuleType("bare")
+    assert module_problems(bare) == ["bare has no __all__"]
+    partial = types.ModuleType("partial_module")
+    partial.__all__ = ["_incomplete", "_Undocumented", "missing"]
+    partial._incomplete, partial._Undocumented = _incomplete, _Undocumented
+    problems = module_problems(partial)
+    assert "missing: listed in __all__ but not defined" in problems
+    assert any(p.startswith("_incomplete:") for p in problems)
+    assert any(p.startswith("_Undocumented: method method") for p in problems)

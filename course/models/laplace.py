@@ -517,7 +517,7 @@ def final_value(F):
     Raises
     ------
     ValueError
-        If ``s F(s)`` has a pole with real part ``>= 0`` (checked numerically, to 1e-9).
+        If ``s F(s)`` is rational and has a pole with real part ``>= -1e-9`` (poles found numerically).
 
     Examples
     --------

@@ -151,8 +151,8 @@ class ExponentialTendon:
         Parameters
         ----------
         s : float or array_like
-            Stretch in m (negative means slack-side compression of the law; the force is then
-            negative, down to ``-k0 s_c``).
+            Stretch in m. The law continues below zero stretch with a negative force that
+            approaches ``-k0 s_c``.
 
         Returns
         -------
