@@ -2,13 +2,22 @@
 from __future__ import annotations
 
 import contextlib
+import traceback
 
 __all__ = ["pending"]
+
+
+def _unfinished_function(exc):
+    # The innermost frame is the stub that raised: its name is the function the student has to write.
+    frames = traceback.extract_tb(exc.__traceback__)
+    return frames[-1].name if frames and frames[-1].name != "<module>" else None
 
 
 @contextlib.contextmanager
 def pending(what="this cell"):
     """Run a block that uses student functions; a ``NotImplementedError`` becomes a short note.
+
+    The note names the unfinished function, so a student knows which one to write next.
 
     Parameters
     ----------
@@ -18,18 +27,18 @@ def pending(what="this cell"):
     Yields
     ------
     None
-        The ``with`` block runs once; a ``NotImplementedError`` raised in it is caught and
-        printed as a note, any other exception passes through.
 
     Examples
     --------
-    >>> def unfinished():
-    ...     raise NotImplementedError("write me")
-    >>> with pending("the demo"):
-    ...     unfinished()
-    (the demo is waiting for a function you have not written yet: write me)
+    >>> def closed_loop_poles(num, den):
+    ...     raise NotImplementedError("not yet done")
+    >>> with pending("the pole map"):
+    ...     closed_loop_poles([1], [1, 2])
+    (the pole map is waiting for closed_loop_poles(), which is not written yet: not yet done)
     """
     try:
         yield
     except NotImplementedError as exc:
-        print(f"({what} is waiting for a function you have not written yet: {exc})")
+        name = _unfinished_function(exc)
+        target = f"{name}()" if name else "a function"
+        print(f"({what} is waiting for {target}, which is not written yet: {exc})")
