@@ -456,8 +456,12 @@ def test_damping_cases_hidden(student, rng):
 # ---------------------------------------------------------------------------------------------
 
 def _reference_traces(time, reference, actual, t_start, t_contact):
-    keep = (time >= t_start - 1e-12) & (time <= t_contact + 1e-12)
-    return time[keep] - t_start, wrap_angle(reference[keep] - actual[keep])
+    # A second method, not the lab's: the window by binary search on the (sorted) time axis, the
+    # wrap through the unit circle, moved from (-pi, pi] to the lab's [-pi, pi).
+    lo = np.searchsorted(time, t_start - 1e-12, side="left")
+    hi = np.searchsorted(time, t_contact + 1e-12, side="right")
+    error = np.angle(np.exp(1j * (reference[lo:hi] - actual[lo:hi])))
+    return time[lo:hi] - t_start, np.where(error >= np.pi, error - 2 * np.pi, error)
 
 
 def _check_traces(student, rng, delayed, shifted):
