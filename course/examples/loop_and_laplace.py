@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import functools
 
+import control as ct
 import numpy as np
 import sympy as sp
 
@@ -254,6 +255,11 @@ def _step_time_response():
     ex = step_example(**NOTES_STEP_EXAMPLE)
     arm = DirectDriveArm.from_K_a(NOTES_STEP_EXAMPLE["K"], NOTES_STEP_EXAMPLE["a"])
     m = arm.step_metrics()
+    # Nothing is printed to compare with, so the closed form is held against a simulated step instead.
+    t = np.linspace(0.0, 10.0, 401)
+    closed_form = sp.lambdify(laplace.t, ex["theta"], "numpy")(t)
+    simulated = ct.step_response(arm.closed_loop(), T=t).outputs
+    matches = bool(np.max(np.abs(np.asarray(closed_form, float) - np.squeeze(simulated))) < 1e-6)
     return WorkedExample(
         key="arm.step_time_response",
         title="Time response of the step example (the notes stop after the partial fractions)",
@@ -261,8 +267,9 @@ def _step_time_response():
         printed=None,
         computed=(f"theta(t) = {ex['theta']} for t >= 0; {arm.classify()} (zeta = {arm.damping_ratio:g}); "
                   f"simulated: rise time {m.rise_time:.3f} s, overshoot {m.overshoot:.2g} %, "
-                  f"2 % settling {m.settling_time:.3f} s"),
-        agrees=True,
+                  f"2 % settling {m.settling_time:.3f} s; closed form equals the simulated step: {matches}"),
+        agrees=matches,
+        note="" if matches else "the inverse transform does not match the simulated step response",
     )
 
 
