@@ -389,6 +389,14 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
     write_grades_csv(out, results)
     gb_thread = _GradebookThread(out, lab, cells_spec, [results[sid] for sid, _ in subs if sid in results])
     gb_thread.start()
+    if grader is not None:
+        try:
+            grader.sandbox.wait_ready()  # the workers and the gradebook got ready meanwhile
+        except RuntimeError:
+            for _pid, conn in workers:
+                conn.close()
+            gb_thread.finish()
+            raise
     bar = _progress(len(subs), skipped, progress)
     lock = threading.Lock()
     new = []
@@ -434,7 +442,6 @@ def _fork_workers(grader, lab, root, limits, load):
     from autograder.grading import Grader
     from autograder.sandbox import PR_SET_PDEATHSIG, _prctl
 
-    grader.sandbox.wait_ready()  # the zygote's hello must be read once, here, not by every worker
     workers = []
     for i in range(grader.jobs):
         parent_conn, child_conn = Pipe()
@@ -448,6 +455,9 @@ def _fork_workers(grader, lab, root, limits, load):
                 parent_conn.close()
                 for _, other in workers:
                     other.close()
+                # only the parent reads the zygote's hello; it sends work only once the zygote is up
+                if grader.sandbox.features is None:
+                    grader.sandbox.features = {}
                 worker = Grader(lab, root, jobs=1, limits=limits, sandbox=grader.sandbox, slot_base=i)
                 while True:
                     try:

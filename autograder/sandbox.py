@@ -69,6 +69,7 @@ class Limits:
     tmp_mb: int = 64
     max_notebook_mb: float = 20.0
     restarts: int = 3                 # fresh children after a crash or a hung cell
+    uid_base: int = dataclasses.field(default_factory=lambda: int(os.environ.get("AUTOGRADER_UID_BASE", UID_BASE)))
 
     def to_dict(self):
         return dataclasses.asdict(self)
@@ -221,7 +222,8 @@ class Sandbox:
                              package_root / "solutions", package_root / ".git", package_root / "gradebook.db"]
         python = _venv_python()
         code = "import sys; sys.path.insert(0, %r); from autograder.sandbox import zygote_main; zygote_main()" % str(package_root)
-        argv = [python, "-I", "-c", code, str(child.fileno()), "1" if self.use_bwrap else "0"]
+        # the grader's pid is the last argument only so that tools can tell whose zygote this is
+        argv = [python, "-I", "-c", code, str(child.fileno()), "1" if self.use_bwrap else "0", f"grader={os.getpid()}"]
         if self.use_bwrap:
             argv = _bwrap_command(python, course_dirs, hide, self.labs_dir)[:-1] + argv
             env = None
@@ -561,7 +563,7 @@ def _monitor(req, fds, ctl, in_bwrap):
                     shutil.copyfile(entry.path, os.path.join(work, entry.name))
                 except OSError:
                     pass
-    uid = UID_BASE + slot if os.getuid() == 0 and _world_traversable() else None
+    uid = limits.uid_base + slot if os.getuid() == 0 and _world_traversable() else None
     if uid is not None:
         for dirpath, dirnames, filenames in os.walk(work):
             for n in [dirpath] + [os.path.join(dirpath, f) for f in dirnames + filenames]:

@@ -20,8 +20,12 @@ import corpus  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent.parent
 
 
-def _leftovers():
-    """Sandbox processes (unprivileged slot uids) and zygotes still alive."""
+UIDS = range(UID_BASE + 700, UID_BASE + 720)  # slot uids of this test only (AUTOGRADER_UID_BASE below)
+
+
+def _leftovers(graders=()):
+    """Sandbox processes (this test's slot uids) and zygotes of the given grader pids still alive."""
+    tags = [f"grader={pid}".encode() for pid in graders]
     found = []
     for pid in filter(str.isdigit, os.listdir("/proc")):
         try:
@@ -32,7 +36,7 @@ def _leftovers():
         uid = int(next(ln for ln in status.splitlines() if ln.startswith("Uid:")).split()[1])
         if "State:\tZ" in status:
             continue
-        if UID_BASE <= uid < UID_BASE + 1000 or (b"zygote_main" in cmd and b"crash-safety" in cmd):
+        if uid in UIDS or (b"zygote_main" in cmd and any(t in cmd for t in tags)) or b"crash-safety-out" in cmd:
             found.append(pid)
     return found
 
@@ -42,11 +46,11 @@ def _snapshot(out):
     return {p.name: p.read_bytes() for p in folder.glob("*.json")} if folder.is_dir() else {}
 
 
-def _wait_gone(deadline=10.0):
+def _wait_gone(graders, deadline=10.0):
     end = time.monotonic() + deadline
-    while _leftovers() and time.monotonic() < end:
+    while _leftovers(graders) and time.monotonic() < end:
         time.sleep(0.2)
-    return _leftovers()
+    return _leftovers(graders)
 
 
 @pytest.mark.skipif(not bwrap_path(), reason="needs bubblewrap")
@@ -63,7 +67,7 @@ def test_sigkill_at_random_points_then_resume(tmp_path):
     out = tmp_path / "crash-safety-out"
     cmd = [sys.executable, "-m", "course", "grade", corpus.LAB, str(subs), "--out", str(out), "--root", str(corpus.TOY),
            "--jobs", "2", "--quiet", "--cell-timeout", "2", "--call-timeout", "2"]
-    env = dict(os.environ, MPLBACKEND="Agg")
+    env = dict(os.environ, MPLBACKEND="Agg", AUTOGRADER_UID_BASE=str(UIDS.start))
     seen = {}
     kills = 0
     # run 1: killed soon after the first result lands; run 2: killed at a random moment (maybe still starting);
@@ -81,7 +85,7 @@ def test_sigkill_at_random_points_then_resume(tmp_path):
             proc.send_signal(signal.SIGKILL)
             kills += 1
         assert proc.wait(timeout=300) in (0, -signal.SIGKILL)
-        assert _wait_gone() == [], "a sandbox process outlived its grader"
+        assert _wait_gone([proc.pid]) == [], "a sandbox process outlived its grader"
         now = _snapshot(out)
         for name, data in seen.items():
             assert now.get(name) == data, f"{name} was graded twice"

@@ -17,8 +17,9 @@ import corpus  # noqa: E402  (tests/hostile is on sys.path through conftest)
 
 pytestmark = pytest.mark.skipif(not bwrap_path(), reason="the hostile corpus needs bubblewrap (.ci/run installs it)")
 
+# slot uids of this test only, so other graders running on the machine do not confuse the process check
 LIMITS = Limits(cell_timeout=2, call_timeout=2, notebook_timeout=40, submission_timeout=90, memory_mb=512,
-                max_notebook_mb=2, restarts=3)
+                max_notebook_mb=2, restarts=3, uid_base=UID_BASE + 800)
 
 
 class Listener:
@@ -58,7 +59,7 @@ def _sandbox_processes():
         except OSError:
             continue
         uid = int(next(ln for ln in status.splitlines() if ln.startswith("Uid:")).split()[1])
-        if UID_BASE <= uid < UID_BASE + 1000:
+        if LIMITS.uid_base <= uid < LIMITS.uid_base + 16:
             found.append(pid)
     return found
 
