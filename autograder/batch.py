@@ -186,6 +186,35 @@ def _cell_scores(result, cells):
     return scores
 
 
+def _use_inprocess_alembic_head():
+    """Let nbgrader read its schema version in this process instead of running the ``alembic`` script.
+
+    nbgrader asks a subprocess (``alembic heads``) for the version it stamps into a new gradebook;
+    that costs a Python start-up. The same answer comes from alembic's API in milliseconds; if that
+    fails for any reason nbgrader's own function is used.
+    """
+    import nbgrader
+    import nbgrader.api as api
+
+    if getattr(api.get_alembic_version, "_inprocess", False):
+        return
+    original = api.get_alembic_version
+
+    def head():
+        try:
+            from alembic.config import Config
+            from alembic.script import ScriptDirectory
+
+            cfg = Config()
+            cfg.set_main_option("script_location", os.path.join(os.path.dirname(nbgrader.__file__), "alembic"))
+            return ScriptDirectory.from_config(cfg).get_current_head()
+        except Exception:
+            return original()
+
+    head._inprocess = True
+    api.get_alembic_version = head
+
+
 class GradebookWriter:
     """Writes scores into nbgrader's ``out/gradebook.db`` through nbgrader's API, from one thread.
 
@@ -200,6 +229,7 @@ class GradebookWriter:
         bindir = str(Path(sys.executable).parent)
         if bindir not in os.environ.get("PATH", "").split(os.pathsep):
             os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
+        _use_inprocess_alembic_head()
         self.lab, (self.nb_name, self.cells) = lab, cells_spec
         self._missing = MissingEntry
         with self._quiet():
