@@ -51,4 +51,7 @@ def run(args):
         statuses[rec["status"]] = statuses.get(rec["status"], 0) + 1
     print(f"graded {summary['graded']} new, {summary['skipped']} already done; "
           + ", ".join(f"{n} {k}" for k, n in sorted(statuses.items())) + f" -> {args.out / 'grades.csv'}")
+    if summary.get("lost"):
+        print(f"{len(summary['lost'])} submission(s) not graded (a grading process died): run the command again")
+        return 1
     return 0
