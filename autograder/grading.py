@@ -161,7 +161,7 @@ class Grader:
         with self._restart_lock:
             if not self.sandbox.alive():
                 old = self.sandbox
-                self.sandbox = Sandbox(labs_dir=old.labs_dir, use_bwrap=old.use_bwrap)
+                self.sandbox = Sandbox(labs_dir=old.labs_dir, hide=old.hide, use_bwrap=old.use_bwrap)
 
     def grade(self, student_id, notebook_bytes, notebook_name=None):
         """Grade one submission; never raises. Returns the result record (see docs/architecture.md)."""

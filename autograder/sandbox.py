@@ -213,6 +213,7 @@ class Sandbox:
     def __init__(self, *, labs_dir=None, hide=(), use_bwrap=None, start_timeout=180.0):
         self.use_bwrap = bool(bwrap_path()) if use_bwrap is None else bool(use_bwrap and bwrap_path())
         self.labs_dir = Path(labs_dir).resolve() if labs_dir else None
+        self.hide = list(hide)
         self._lock = threading.Lock()
         self._counter = 0
         parent, child = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
