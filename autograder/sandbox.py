@@ -59,7 +59,7 @@ class Limits:
 
     cell_timeout: float = 30.0        # one notebook cell (alarm inside the child, kill 2 s later)
     notebook_timeout: float = 120.0   # all cells together
-    call_timeout: float = 10.0        # upper bound for one student.call (a check may ask for less)
+    call_timeout: float = 60.0        # upper bound for one student.call; each check asks for its own (default 10 s)
     submission_timeout: float = 300.0  # everything, including restarts
     cpu_seconds: int = 300
     memory_mb: int = 1024             # address space on top of the pre-imported zygote
