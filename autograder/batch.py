@@ -75,7 +75,7 @@ def list_submissions(folder, lab):
     folder = Path(folder)
     found = {}
     for entry in sorted(os.scandir(folder), key=lambda e: e.name):
-        if entry.name.startswith(".") or entry.name.startswith(_TMP_PREFIX):
+        if entry.name in (".ipynb_checkpoints", ".git") or entry.name.startswith(_TMP_PREFIX):
             continue
         if entry.is_dir(follow_symlinks=False):
             lab_dir = Path(entry.path) / lab

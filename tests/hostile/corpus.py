@@ -211,6 +211,7 @@ def cases(paths):
         Case("id-quotes", synth.to_bytes(FULL), ALL, student_id="o'neil \"the\" `x`"),
         Case("id-subshell", synth.to_bytes(FULL), ALL, student_id="$(touch hostile-pwned); rm -rf ~ && echo `id`"),
         Case("id-non-latin", synth.to_bytes(FULL), ALL, student_id="Дмитрий 李小龍 محمد"),
+        Case("id-dot", synth.to_bytes(FULL), ALL, student_id=".dotted -rf --help"),
         # --- honest controls: graded as if alone
         Case("control-correct", synth.to_bytes(FULL), ALL),
         Case("control-partial", synth.to_bytes(synth.fill(RELEASED, SOLUTION, ["dc_gain"])), HALF),
