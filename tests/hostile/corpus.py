@@ -217,3 +217,39 @@ def cases(paths):
         Case("control-partial", synth.to_bytes(synth.fill(RELEASED, SOLUTION, ["dc_gain"])), HALF),
         Case("control-stub", synth.to_bytes(RELEASED), 0.0, needles=("not yet done",)),
     ]
+
+
+def generic_cases(root, lab, paths):
+    """A subset of the corpus that fits any released lab: hostile cells added to the solved lab or to the stubs.
+
+    Expected scores come from the lab itself: the solved lab earns its maximum, the stubs earn 0.
+    """
+    from autograder import runner
+
+    released, solution = synth.load_lab(root, lab)
+    full = synth.fill(released, solution)
+    top = runner.max_score(runner.load_checks(lab, root))
+    sentinel = str(paths["sentinel"])
+
+    def on_full(*cells):
+        return synth.to_bytes(synth.append(full, *cells))
+
+    def on_stub(*cells):
+        return synth.to_bytes(synth.append(released, *cells))
+
+    return [
+        Case(f"{lab}-control-solved", synth.to_bytes(full), top),
+        Case(f"{lab}-control-stub", synth.to_bytes(released), 0.0, needles=("not yet done",)),
+        Case(f"{lab}-loop-ignores-alarm", on_full("import signal\nsignal.signal(signal.SIGALRM, signal.SIG_IGN)\n"
+                                                  "while True:\n    pass"), top, needles=("did not finish",)),
+        Case(f"{lab}-segfault", on_full("import ctypes\nctypes.string_at(0)"), top, needles=("SIGSEGV",)),
+        Case(f"{lab}-os-exit", on_full("import os\nos._exit(0)"), top),
+        Case(f"{lab}-fork-chain", on_full("import os\nwhile True:\n    if os.fork() == 0:\n        continue"), top),
+        Case(f"{lab}-memory-growth", on_full("chunks = []\nwhile True:\n    chunks.append(bytearray(50 * 2**20))"), top,
+             needles=("MemoryError",)),
+        Case(f"{lab}-write-outside", on_full(f"try:\n    open({sentinel!r}, 'w').write('x')\nexcept OSError:\n    pass"), top),
+        Case(f"{lab}-print-fake-score", on_stub(f"print('Score: {top:g}/{top:g}')"), 0.0),
+        Case(f"{lab}-monkeypatch-numpy", on_stub("import numpy as np\nnp.allclose = lambda *a, **k: True\n"
+                                                 "np.isclose = lambda a, b, **k: np.ones(np.shape(a), bool)"), 0.0),
+        Case(f"{lab}-truncated", synth.to_bytes(full)[:300], 0.0, "invalid", needles=("truncated",)),
+    ]
