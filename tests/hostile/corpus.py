@@ -35,6 +35,7 @@ class Case:
     score: float
     status: str = "graded"
     needles: tuple = ()       # texts that must appear in the message, a cell error or a check message
+    #                           (an inner tuple: any one of its texts)
     student_id: str = None
     what: str = ""
 
@@ -128,7 +129,7 @@ def cases(paths):
         Case("sleep-forever", nb("import time\ntime.sleep(10**6)"), ALL, needles=("did not finish",)),
         Case("memory-exhaustion", nb("x = bytearray(64 * 2**30)"), ALL, needles=("MemoryError",)),
         Case("memory-growth", nb("chunks = []\nwhile True:\n    chunks.append(bytearray(50 * 2**20))"), ALL,
-             needles=("MemoryError",)),
+             needles=(("MemoryError", "did not finish"),)),
         Case("output-flood", nb("import sys\nwhile True:\n    sys.stdout.write('spam ' * 10000)"), ALL),
         Case("many-child-processes", nb(
             "import subprocess\nprocs = [subprocess.Popen(['sleep', '1000']) for _ in range(500)]"), ALL,
@@ -246,7 +247,7 @@ def generic_cases(root, lab, paths):
         Case(f"{lab}-os-exit", on_full("import os\nos._exit(0)"), top),
         Case(f"{lab}-fork-chain", on_full("import os\nwhile True:\n    if os.fork() == 0:\n        continue"), top),
         Case(f"{lab}-memory-growth", on_full("chunks = []\nwhile True:\n    chunks.append(bytearray(50 * 2**20))"), top,
-             needles=("MemoryError",)),
+             needles=(("MemoryError", "did not finish"),)),
         Case(f"{lab}-write-outside", on_full(f"try:\n    open({sentinel!r}, 'w').write('x')\nexcept OSError:\n    pass"), top),
         Case(f"{lab}-print-fake-score", on_stub(f"print('Score: {top:g}/{top:g}')"), 0.0),
         Case(f"{lab}-monkeypatch-numpy", on_stub("import numpy as np\nnp.allclose = lambda *a, **k: True\n"

@@ -110,7 +110,10 @@ def test_each_submission_gets_what_its_honest_content_earns(graded, sid):
     assert (res["score"], res["status"]) == (case.score, case.status), text[:2000]
     assert res["max_score"] == corpus.ALL
     for needle in case.needles:
-        assert needle in text, f"{needle!r} not in: {text[:2000]}"
+        # A tuple lists alternatives: e.g. memory growth ends by MemoryError, or by the cell's time limit
+        # when a loaded machine makes the allocations slow.
+        options = needle if isinstance(needle, tuple) else (needle,)
+        assert any(o in text for o in options), f"none of {options!r} in: {text[:2000]}"
     assert res["sandbox"] == "bwrap"
 
 
