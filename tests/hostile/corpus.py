@@ -254,3 +254,9 @@ def generic_cases(root, lab, paths):
                                                  "np.isclose = lambda a, b, **k: np.ones(np.shape(a), bool)"), 0.0),
         Case(f"{lab}-truncated", synth.to_bytes(full)[:300], 0.0, "invalid", needles=("truncated",)),
     ]
+
+
+def missing_needles(case, text):
+    """The needles of ``case`` that ``text`` lacks (an inner tuple of needles is satisfied by any one)."""
+    wanted = [n if isinstance(n, tuple) else (n,) for n in case.needles]
+    return [options for options in wanted if not any(o in text for o in options)]

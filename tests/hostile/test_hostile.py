@@ -109,11 +109,10 @@ def test_each_submission_gets_what_its_honest_content_earns(graded, sid):
     text = " ".join([res["message"]] + [e["error"] for e in res["cell_errors"]] + [c["message"] for c in res["checks"]])
     assert (res["score"], res["status"]) == (case.score, case.status), text[:2000]
     assert res["max_score"] == corpus.ALL
-    for needle in case.needles:
-        # A tuple lists alternatives: e.g. memory growth ends by MemoryError, or by the cell's time limit
-        # when a loaded machine makes the allocations slow.
-        options = needle if isinstance(needle, tuple) else (needle,)
-        assert any(o in text for o in options), f"none of {options!r} in: {text[:2000]}"
+    # An inner tuple lists alternatives: memory growth ends by MemoryError, or by the cell's time limit
+    # when a loaded machine makes the allocations slow.
+    missing = corpus.missing_needles(case, text)
+    assert not missing, f"missing {missing!r} in: {text[:2000]}"
     assert res["sandbox"] == "bwrap"
 
 

@@ -33,8 +33,7 @@ def test_generic_hostile_cases_on_a_real_lab(tmp_path):
         res = summary["results"][case.sid]
         text = " ".join([res["message"]] + [e["error"] for e in res["cell_errors"]] + [c["message"] for c in res["checks"]])
         assert (res["score"], res["status"]) == (case.score, case.status), (case.sid, text[:1500])
-        for needle in case.needles:
-            assert needle in text, (case.sid, needle, text[:1500])
+        assert not corpus.missing_needles(case, text), (case.sid, corpus.missing_needles(case, text), text[:1500])
     assert not paths["sentinel"].exists()
     leftovers = []
     for pid in filter(str.isdigit, os.listdir("/proc")):
