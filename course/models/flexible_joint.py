@@ -86,6 +86,20 @@ def _propagate(A, x0, t):
     return out
 
 
+def _closed_loop_matrix(A, B, K):
+    # Shared by both plants: A - B K for a gain row of the plant's order (u = -K x).
+    return A - B @ _as_gain_row(K, A.shape[0])[None, :]
+
+
+def _lqr_row(A, B, Q, R):
+    K, _, _ = ct.lqr(A, B, np.asarray(Q, dtype=float), np.atleast_2d(float(np.squeeze(R))))
+    return np.asarray(K, dtype=float).reshape(-1)
+
+
+def _riccati(A, B, Q, R):
+    return scipy.linalg.solve_continuous_are(A, B, np.asarray(Q, dtype=float), np.atleast_2d(float(np.squeeze(R))))
+
+
 def sort_poles(poles):
     """Return poles sorted by real part, then imaginary part (a stable order for tables and tests).
 
@@ -425,8 +439,7 @@ class FlexibleJoint:
         >>> bool(np.allclose(joint.closed_loop_A([0, 0, 0, 0]), joint.A))
         True
         """
-        K = _as_gain_row(K, 4)
-        return self.A - self.B @ K[None, :]
+        return _closed_loop_matrix(self.A, self.B, K)
 
     def closed_loop_poles(self, K):
         """Poles of this plant under ``u = -K x`` (sorted with :func:`sort_poles`).
@@ -584,8 +597,7 @@ class FlexibleJoint:
         >>> bool(np.all(joint.closed_loop_poles(K).real < 0))
         True
         """
-        K, _, _ = ct.lqr(self.A, self.B, np.asarray(Q, dtype=float), np.atleast_2d(float(np.squeeze(R))))
-        return np.asarray(K, dtype=float).reshape(-1)
+        return _lqr_row(self.A, self.B, Q, R)
 
     def riccati_solution(self, Q, R):
         """The stabilising solution ``S`` of ``S A + A^T S - S B R^-1 B^T S + Q = 0`` (scipy).
@@ -609,8 +621,7 @@ class FlexibleJoint:
         >>> bool(np.allclose(S, S.T) and np.all(np.linalg.eigvalsh(S) > 0))
         True
         """
-        return scipy.linalg.solve_continuous_are(self.A, self.B, np.asarray(Q, dtype=float),
-                                                 np.atleast_2d(float(np.squeeze(R))))
+        return _riccati(self.A, self.B, Q, R)
 
     def riccati_residual(self, S, Q, R):
         """Left-hand side of the algebraic Riccati equation for a candidate ``S`` (zero at the solution).
@@ -829,8 +840,7 @@ class MassSpringDamper:
         array([[ 0.,  1.],
                [-4., -2.]])
         """
-        K = _as_gain_row(K, 2)
-        return self.A - self.B @ K[None, :]
+        return _closed_loop_matrix(self.A, self.B, K)
 
     def closed_loop_poles(self, K):
         """Sorted eigenvalues of :meth:`closed_loop_A`.
@@ -873,8 +883,7 @@ class MassSpringDamper:
         >>> K.round(6)                  # double integrator: K = [1, sqrt(2)]
         array([1.      , 1.414214])
         """
-        K, _, _ = ct.lqr(self.A, self.B, np.asarray(Q, dtype=float), np.atleast_2d(float(np.squeeze(R))))
-        return np.asarray(K, dtype=float).reshape(-1)
+        return _lqr_row(self.A, self.B, Q, R)
 
     def riccati_solution(self, Q, R):
         """Stabilising solution of the algebraic Riccati equation (scipy).
@@ -898,8 +907,7 @@ class MassSpringDamper:
         array([[1.414214, 1.      ],
                [1.      , 1.414214]])
         """
-        return scipy.linalg.solve_continuous_are(self.A, self.B, np.asarray(Q, dtype=float),
-                                                 np.atleast_2d(float(np.squeeze(R))))
+        return _riccati(self.A, self.B, Q, R)
 
     def initial_response(self, K, x0, t):
         """States and input from ``x0`` under ``u = -K x`` at the times ``t`` (exact, by expm).
