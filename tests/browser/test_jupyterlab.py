@@ -504,7 +504,15 @@ def drive_viewer(page, cells, timeout=180):
         ink = page._js(_INK_JS, page.cell_element(index))
         return ink if ink["found"] and ink["colours"] >= 3 else None
 
-    ink = wait_for(drawing, timeout, "the viewer to draw after 'place and run' (an image or canvas)", interval=0.5)
+    try:
+        ink = wait_for(drawing, timeout / 3, "the viewer to draw after 'place and run' (an image or canvas)",
+                       interval=0.5)
+    except BrowserTestError:
+        # A click that reaches the widget before its comm is live is dropped silently: press once more.
+        index, button = wait_for(controls, 30, "the viewer's widget (sliders and a button) to render")
+        button.click()
+        ink = wait_for(drawing, 2 * timeout / 3, "the viewer to draw after pressing 'place and run' twice",
+                       interval=0.5)
     # The drawing is an animation player: jump to its last frame and see that the picture moved.
     frame_src = "const i = arguments[0].querySelector('img[id^=\"_anim_img\"]'); return i ? i.src : null;"
     first = page._js(frame_src, page.cell_element(index))
