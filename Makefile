@@ -1,11 +1,12 @@
 # Two commands do everything on a fresh machine: `make demo` and `make test`.
-# Each creates .venv from the lock when it is missing.
+# Each installs the Debian packages it needs (tools/system-deps.sh: bubblewrap for both, chromium and
+# chromium-driver for the tests) and creates .venv from the lock when it is missing.
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test venv check lock clean bench
+.PHONY: demo test venv check lock clean bench system-demo system-test
 
 $(STAMP): requirements.lock pyproject.toml
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -15,10 +16,16 @@ $(STAMP): requirements.lock pyproject.toml
 
 venv: $(STAMP)
 
-demo: $(STAMP)
+system-demo:
+	@tools/system-deps.sh demo
+
+system-test:
+	@tools/system-deps.sh test
+
+demo: system-demo $(STAMP)
 	MPLBACKEND=Agg $(PY) -m course demo
 
-test: $(STAMP)
+test: system-test $(STAMP)
 	MPLBACKEND=Agg $(PY) -m pytest -q -n 2 --dist loadfile
 
 check: $(STAMP)

@@ -115,7 +115,7 @@ def probe(grader, code):
     return msg
 
 
-@pytest.mark.skipif(not bwrap_path(), reason="bubblewrap not installed")
+@pytest.mark.skipif(not bwrap_path(), reason="needs bubblewrap: tools/system-deps.sh test installs it")
 def test_sandbox_isolation_seen_from_inside(grader):
     # The probe returns a string; the check fails and the message shows what came back.
     msg = probe(grader, "import os, socket\nr = []\n"

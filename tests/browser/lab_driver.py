@@ -82,7 +82,7 @@ def browser_missing():
     if not missing:
         return None
     return ("the JupyterLab browser test needs Debian's Chromium and its driver: missing "
-            + ", ".join(missing) + ". Install them with `apt-get install chromium chromium-driver` "
+            + ", ".join(missing) + ". Install them with `tools/system-deps.sh test` (apt-get install chromium chromium-driver) "
             "(and `pip install selenium`); the test never downloads a browser.")
 
 

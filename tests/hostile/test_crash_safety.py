@@ -53,7 +53,7 @@ def _wait_gone(graders, deadline=10.0):
     return _leftovers(graders)
 
 
-@pytest.mark.skipif(not bwrap_path(), reason="needs bubblewrap")
+@pytest.mark.skipif(not bwrap_path(), reason="needs bubblewrap: tools/system-deps.sh test installs it")
 def test_sigkill_at_random_points_then_resume(tmp_path):
     rng = random.Random(20261212)
     subs = tmp_path / "submitted"

@@ -15,7 +15,7 @@ from autograder.sandbox import UID_BASE, Limits, bwrap_path
 
 import corpus  # noqa: E402  (tests/hostile is on sys.path through conftest)
 
-pytestmark = pytest.mark.skipif(not bwrap_path(), reason="the hostile corpus needs bubblewrap (.ci/run installs it)")
+pytestmark = pytest.mark.skipif(not bwrap_path(), reason="the hostile corpus needs bubblewrap: tools/system-deps.sh test installs it")
 
 # slot uids of this test only, so other graders running on the machine do not confuse the process check
 LIMITS = Limits(cell_timeout=2, call_timeout=2, notebook_timeout=40, submission_timeout=90, memory_mb=512,

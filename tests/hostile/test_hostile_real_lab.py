@@ -17,7 +17,7 @@ LIMITS = Limits(cell_timeout=8, call_timeout=30, notebook_timeout=90, submission
                 restarts=3, uid_base=UID_BASE + 820)
 
 
-@pytest.mark.skipif(not bwrap_path() or not LABS, reason="needs bubblewrap and a released lab")
+@pytest.mark.skipif(not bwrap_path() or not LABS, reason="needs bubblewrap (tools/system-deps.sh test installs it) and a released lab (course release)")
 def test_generic_hostile_cases_on_a_real_lab(tmp_path):
     lab = LABS[0]
     paths = {"sentinel": tmp_path / "sentinel-outside"}
