@@ -25,6 +25,12 @@ class SampledResponse(NamedTuple):
         Sampling instants ``k T`` [s].
     theta : ndarray
         Arm angle at those instants [rad].
+
+    Examples
+    --------
+    >>> t, theta = SampledResponse(np.array([0.0, 0.1]), np.array([0.0, 0.2]))
+    >>> float(theta[-1])
+    0.2
     """
 
     t: np.ndarray
