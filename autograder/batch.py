@@ -164,16 +164,15 @@ def write_grades_csv(out, results):
 
 def _grade_cells(root, lab, module):
     """``(notebook name, [(grade_id, points, functions)])`` from the instructor notebook's test cells."""
-    from autograder import course_check, framework, runner
+    from autograder import framework, runner
+    from course import nbcells
+    from course.layout import CourseLayout
 
-    sol = Path(root) / "solutions" / lab
-    paths = sorted(sol.glob("*.ipynb")) if sol.is_dir() else []
-    preferred = [p for p in paths if p.stem == lab] or paths
-    if preferred:
-        nb = runner.read_notebook(preferred[0])
-        cells = course_check._test_cell_functions(nb)
+    path = CourseLayout(root).solution_notebook(lab)
+    if path is not None:
+        cells = nbcells.graded_cells(runner.read_notebook(path))
         if cells:
-            return preferred[0].stem, cells
+            return path.stem, cells
     names = sorted({n for f in framework.checks_of(module) for n in f.__check__.functions})
     return lab, [("autograder", runner.max_score(module), names)]
 

@@ -11,66 +11,22 @@ For one lab it verifies that
 """
 from __future__ import annotations
 
-import ast
 import contextlib
 import io
 import os
-import re
 import time
 import warnings
 from pathlib import Path
 
 from autograder import framework, runner
+from autograder.synth import Mutant, read_mutant  # noqa: F401  (public here since before synth held them)
+from course import nbcells
+from course.layout import CourseLayout
 
 __all__ = ["Mutant", "read_mutant", "check_lab", "format_report"]
 
 
-class Mutant:
-    """A wrong version of a graded function (one file in ``autograder/mutants/<lab>/``)."""
-
-    def __init__(self, path, summary, mutates, source):
-        self.path, self.summary, self.mutates, self.source = Path(path), summary, mutates, source
-
-    @property
-    def name(self):
-        return self.path.stem
-
-
-def read_mutant(path):
-    """Read a mutant file: a module docstring, ``MUTATES = "name"`` and the replacement definition.
-
-    Raises
-    ------
-    ValueError
-        When the docstring or ``MUTATES`` is missing, or no function of that name is defined.
-    """
-    path = Path(path)
-    source = path.read_text(encoding="utf-8")
-    tree = ast.parse(source, filename=str(path))
-    summary = ast.get_docstring(tree)
-    if not summary:
-        raise ValueError(f"{path.name}: a mutant starts with a docstring saying what the student got wrong")
-    mutates = None
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "MUTATES" for t in node.targets):
-            if isinstance(node.value, ast.Constant) and isinstance(node.value.value, str):
-                mutates = node.value.value
-    if not mutates:
-        raise ValueError(f'{path.name}: MUTATES = "function_name" is missing')
-    if not any(isinstance(n, ast.FunctionDef) and n.name == mutates for n in tree.body):
-        raise ValueError(f"{path.name}: defines no function {mutates!r}")
-    return Mutant(path, summary.splitlines()[0], mutates, source)
-
-
-def _test_cell_functions(nb):
-    """``[(grade_id, points, [function names])]`` of the nbgrader test cells."""
-    out = []
-    for cell in nb.cells:
-        meta = cell.get("metadata", {}).get("nbgrader", {})
-        if cell.cell_type == "code" and meta.get("grade") and not meta.get("solution"):
-            names = sorted(set(re.findall(r"""grade\(\s*["']([A-Za-z_]\w*)["']""", cell.source)))
-            out.append((meta.get("grade_id", "?"), float(meta.get("points", 0)), names))
-    return out
+_test_cell_functions = nbcells.graded_cells  # the old private name, kept for callers outside this module
 
 
 @contextlib.contextmanager
@@ -99,6 +55,14 @@ def _grade(module, ns, lab):
     return framework.run_checks(module, runner.NamespaceStudent(ns), lab=lab, student_id="course-check")
 
 
+def _keep_tracebacks(report, where, checks):
+    """Note the instructor-only traceback of every check that crashed (``course check`` prints them)."""
+    for r in checks:
+        tb = getattr(r, "traceback", None)
+        if r["status"] == "check error" and tb:
+            report["tracebacks"].append({"where": where, "check": r["name"], "traceback": tb})
+
+
 def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
     """Run every verification of one lab.
 
@@ -114,21 +78,19 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
     Returns
     -------
     dict
-        ``lab, ok, violations (list of str), warnings, solution, released, mutants, seconds``.
+        ``lab, ok, violations (list of str), warnings, solution, released, mutants, tracebacks, seconds``;
+        ``tracebacks`` holds ``{where, check, traceback}`` of every check that crashed.
     """
     t0 = time.perf_counter()
     root = Path(root).resolve()
     violations, notes = [], []
-    report = {"lab": lab, "violations": violations, "warnings": notes, "mutants": []}
-    sol_dir = root / "solutions" / lab
-    sol_path = sol_dir / f"{lab}.ipynb"
-    if not sol_path.is_file():
-        candidates = sorted(sol_dir.glob("*.ipynb"))
-        if not candidates:
-            violations.append(f"no instructor notebook in {sol_dir}")
-            report.update(ok=False, seconds=0.0)
-            return report
-        sol_path = candidates[0]
+    report = {"lab": lab, "violations": violations, "warnings": notes, "mutants": [], "tracebacks": []}
+    layout = CourseLayout(root)
+    sol_path = layout.solution_notebook(lab)
+    if sol_path is None:
+        violations.append(f"no instructor notebook in {layout.solutions / lab}")
+        report.update(ok=False, seconds=0.0)
+        return report
     try:
         module = runner.load_checks(lab, root)
     except Exception as exc:
@@ -142,7 +104,7 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
     # --- test cells agree with the checks' points
     sol_nb = runner.read_notebook(sol_path)
     graded = set()
-    for grade_id, points, names in _test_cell_functions(sol_nb):
+    for grade_id, points, names in nbcells.graded_cells(sol_nb):
         graded.update(names)
         want = sum(f.__check__.points for f in checks if set(f.__check__.functions) & set(names))
         if abs(want - points) > 1e-9:
@@ -165,9 +127,9 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
     for r in base:
         if not r["passed"]:
             violations.append(f"solution fails {r['name']} ({r['status']}): {r['message']}")
+    _keep_tracebacks(report, "solution", base)
     # --- mutants lose points (each appended as a last cell of the solution)
-    mutant_dir = root / "autograder" / "mutants" / lab
-    mutant_paths = sorted(p for p in mutant_dir.glob("*.py") if not p.name.startswith("_")) if mutant_dir.is_dir() else []
+    mutant_paths = layout.mutant_files(lab)
     if len(mutant_paths) < 3:
         notes.append(f"{len(mutant_paths)} mutant(s); the course asks for at least three per lab")
     for path in mutant_paths:
@@ -201,11 +163,12 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
             violations.append(f"mutant {mutant.name}: its cell raised {m_errors[0]['error']}")
         if m_score >= score:
             violations.append(f"mutant {mutant.name} ({mutant.summary}) is not caught: it still scores {m_score:g}/{total:g}")
+        _keep_tracebacks(report, f"mutant {mutant.name}", results)
         if crashed:
             violations.append(f"mutant {mutant.name}: check(s) {', '.join(crashed)} crashed instead of failing with a message")
     # --- the released notebook runs and scores zero
-    lab_dir = root / "labs" / lab
-    released_path = lab_dir / sol_path.name
+    lab_dir = layout.labs / lab
+    released_path = layout.released_notebook(lab)
     if not released_path.is_file():
         violations.append(f"{released_path.relative_to(root)} is missing: run `course release {lab}`")
     else:
@@ -219,6 +182,7 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
             rns = runner.fresh_namespace()
             r_errors = runner.execute_cells(all_cells, rns, cell_timeout=cell_timeout)
             r_results = _grade(module, rns, lab)
+        _keep_tracebacks(report, "released notebook", r_results)
         r_score = sum(r["points"] for r in r_results)
         report["released"] = {"score": r_score, "cell_errors": r_errors,
                               "not_yet_done": sum(r["status"] == "not yet done" for r in r_results)}
@@ -263,4 +227,7 @@ def format_report(report):
         lines.append(f"  warning: {w}")
     for v in report.get("violations", []):
         lines.append(f"  VIOLATION: {v}")
+    for crash in report.get("tracebacks", []):
+        lines.append(f"  {crash['where']}: check {crash['check']} crashed:")
+        lines.extend("    | " + line for line in crash["traceback"].rstrip("\n").split("\n"))
     return "\n".join(lines)

@@ -17,14 +17,17 @@ import contextvars
 import dataclasses
 import math
 import time
+import traceback as _traceback
 from typing import Any, Callable, Protocol, runtime_checkable
 
 import numpy as np
 
+from autograder.results import CheckResult
+
 __all__ = [
     "check", "CheckSpec", "checks_of", "Student",
     "StudentError", "MissingFunction", "NotYetDone", "StudentException", "CallTimeout", "WrongType",
-    "CheckFailed", "expect_close", "expect_equal", "expect_true", "fail",
+    "CheckFailed", "expect_close", "expect_equal", "expect_true", "expect_siso_tf", "evaluate_tf", "fail",
     "format_value", "format_inputs", "note_call", "check_rng", "run_check", "run_checks", "hidden_context",
 ]
 
@@ -554,6 +557,87 @@ def expect_equal(got, expected, *, what="the result", inputs=None, function=None
                                    hint or ""))
 
 
+def expect_siso_tf(got, *, what="the result", inputs=None, function=None, input_name=None):
+    """Fail unless ``got`` is a continuous-time ``control.TransferFunction`` with one input and one output.
+
+    Parameters
+    ----------
+    got : object
+        What the student's function returned.
+    what, inputs, function
+        As in :func:`fail`.
+    input_name : str, optional
+        Names the input in the message (``"voltage"`` gives "one input (voltage)").
+
+    Returns
+    -------
+    control.TransferFunction
+        ``got``, for chaining.
+
+    Raises
+    ------
+    CheckFailed
+        Naming what was wrong: not a transfer function, the wrong number of inputs or outputs, or
+        discrete time.
+
+    Examples
+    --------
+    >>> import control
+    >>> expect_siso_tf(control.tf([1], [1, 1])).ninputs
+    1
+    >>> try:
+    ...     expect_siso_tf([1, 1], what="G")
+    ... except CheckFailed as exc:
+    ...     print(exc)
+    G: expected a control.TransferFunction, got list
+    """
+    import control  # here, not at the top: the notebook's check() must not pay for it when unused
+
+    if not isinstance(got, control.TransferFunction):
+        fail(f"expected a control.TransferFunction, got {type(got).__name__}", what=what, inputs=inputs,
+             function=function)
+    if got.ninputs != 1 or got.noutputs != 1:
+        one = f"one input ({input_name})" if input_name else "one input"
+        fail(f"expected {one} and one output, got {got.ninputs} input(s) and {got.noutputs} output(s)",
+             what=what, inputs=inputs, function=function)
+    if not got.isctime():
+        fail("expected a continuous-time system (dt = 0), got a discrete-time one", what=what, inputs=inputs,
+             function=function)
+    return got
+
+
+def evaluate_tf(sys, s):
+    """Evaluate a SISO transfer function's numerator over denominator at ``s`` (no warning at a pole).
+
+    Parameters
+    ----------
+    sys : control.TransferFunction
+        One input, one output (see :func:`expect_siso_tf`).
+    s : complex or array_like
+        Where to evaluate it.
+
+    Returns
+    -------
+    complex or ndarray
+        ``num(s) / den(s)``; ``inf`` or ``nan`` at a pole, never a warning.
+
+    Examples
+    --------
+    >>> import control
+    >>> complex(evaluate_tf(control.tf([2], [1, 1]), 1j))
+    (1-1j)
+    """
+    num = sys.num_list[0][0] if hasattr(sys, "num_list") else sys.num[0][0]
+    den = sys.den_list[0][0] if hasattr(sys, "den_list") else sys.den[0][0]
+    num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.polyval(num, s) / np.polyval(den, s)
+
+
+#: How much of a crashed check's traceback is kept (its end: where it crashed).
+_TRACEBACK_CHARS = 6000
+
+
 # --------------------------------------------------------------------------------------------
 # running checks
 # --------------------------------------------------------------------------------------------
@@ -588,15 +672,18 @@ def run_check(fn, student, *, lab, student_id):
 
     Returns
     -------
-    dict
+    CheckResult
         ``name, functions, hidden, points, max_points, passed, status, message, seconds``; ``status`` is
-        ``"passed"``, ``"failed"``, or the kind of :class:`StudentError` (``"missing"``, ``"timeout"``, ...).
+        ``"passed"``, ``"failed"``, ``"check error"`` (its traceback in the instructor-only
+        :attr:`~autograder.results.CheckResult.traceback`) or the kind of :class:`StudentError`
+        (``"missing"``, ``"timeout"``, ...).
     """
     spec = fn.__check__
     rng = check_rng(lab, student_id, spec.name)
     t0 = time.perf_counter()
     token = _HIDDEN.set(spec.hidden)
     call_token = _LAST_CALL.set(None)
+    crash = None
     limit = getattr(student, "set_call_timeout", None)
     if limit is not None:
         limit(spec.timeout)
@@ -611,14 +698,12 @@ def run_check(fn, student, *, lab, student_id):
         passed, status = False, "check error"
         message = (f"The check itself failed ({type(exc).__name__}); this is not your fault, "
                    "please tell the instructor.")
+        crash = _traceback.format_exc()[-_TRACEBACK_CHARS:]  # instructor-only: not a key of the record
     finally:
         _HIDDEN.reset(token)
         _LAST_CALL.reset(call_token)
-    return {
-        "name": spec.name, "functions": list(spec.functions), "hidden": spec.hidden,
-        "points": spec.points if passed else 0.0, "max_points": spec.points, "passed": passed,
-        "status": status, "message": message, "seconds": round(time.perf_counter() - t0, 4),
-    }
+    return CheckResult.of(spec, passed=passed, status=status, message=message,
+                          seconds=time.perf_counter() - t0, traceback=crash)
 
 
 def _student_error_message(exc):

@@ -16,7 +16,9 @@ import time
 from pathlib import Path
 
 from autograder import framework, plain, runner
+from autograder.results import CheckResult, SubmissionResult
 from autograder.sandbox import ChildDied, Limits, Sandbox
+from course.layout import CourseLayout
 
 __all__ = ["Grader", "RemoteStudent", "grade_unit"]
 
@@ -129,8 +131,7 @@ class Grader:
         self.root = Path(root or runner.course_root()).resolve()
         self.limits = limits or Limits()
         self.jobs = max(1, int(jobs or os.cpu_count() or 1))
-        hide = [self.root / "solutions", self.root / "autograder" / "checks", self.root / "autograder" / "mutants",
-                self.root / ".git", self.root / "gradebook.db"] + [Path(h) for h in hide]
+        hide = CourseLayout(self.root).instructor_paths() + [Path(h) for h in hide]
         self._owns_sandbox = sandbox is None
         # the zygote starts first: its imports run while this process loads the checks
         self.sandbox = sandbox or Sandbox(labs_dir=self.root / "labs" / lab, hide=hide, use_bwrap=use_bwrap)
@@ -177,13 +178,7 @@ class Grader:
             self._slots.put(slot)
 
     def _not_run(self, reason):
-        out = []
-        for fn in framework.checks_of(self.module):
-            spec = fn.__check__
-            out.append({"name": spec.name, "functions": list(spec.functions), "hidden": spec.hidden, "points": 0.0,
-                        "max_points": spec.points, "passed": False, "status": "not run", "message": reason,
-                        "seconds": 0.0})
-        return out
+        return [CheckResult.not_run(fn.__check__, reason) for fn in framework.checks_of(self.module)]
 
     def _grade(self, slot, student_id, notebook_bytes, notebook_name):
         t0 = time.perf_counter()
@@ -213,20 +208,11 @@ class Grader:
 
     def _record(self, student_id, notebook_name, checks, cell_errors, t0, features, *, notebook_error=None,
                 fatal=None, notes=()):
-        score, total, status, message = runner.summarise(checks, cell_errors, notebook_error=notebook_error,
-                                                         fatal=fatal)
-        if not checks:
-            total = self.max_score
-        extra = [n for n in notes if not any(n == e.get("error") for e in cell_errors)]
-        if extra and status == "graded":
-            message += "; " + "; ".join(extra[:3])
-        return {
-            "student_id": student_id, "lab": self.lab, "notebook": notebook_name, "score": score, "max_score": total,
-            "status": status, "message": message, "checks": checks, "cell_errors": cell_errors,
-            "sandbox": self.sandbox.kind, "sandbox_detail": features,
-            "seconds": round(time.perf_counter() - t0, 3),
-            "graded_at": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
-        }
+        return SubmissionResult.build(
+            self.lab, student_id, checks, cell_errors, notebook_error=notebook_error, fatal=fatal, notes=notes,
+            max_score=self.max_score, notebook=notebook_name, sandbox=self.sandbox.kind, sandbox_detail=features,
+            seconds=round(time.perf_counter() - t0, 3),
+            graded_at=_dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"))
 
 
 # --------------------------------------------------------------------------------------------

@@ -21,14 +21,15 @@ from pathlib import Path
 
 import nbformat
 
+from course.layout import CourseLayout
+
 __all__ = ["lab_names", "generate_lab", "public_checks_source", "release", "build_student_bundle",
            "ReleaseError"]
 
-# autograder modules a student needs for check() in a notebook (the sandbox and batch grader stay home)
-STUDENT_AUTOGRADER_FILES = ("__init__.py", "framework.py", "plain.py", "runner.py", "notebook.py", "pytest_plugin.py")
-BUNDLE_TOP_FILES = ("README.md", "pyproject.toml", "requirements.lock", "requirements.in")
-INSTRUCTOR_ONLY = ("course/nbgrader_config.py", "course/commands/release.py", "course/commands/grade.py",
-                   "course/commands/check.py")
+# kept importable under their old names; the one definition is course.layout.CourseLayout
+STUDENT_AUTOGRADER_FILES = CourseLayout.STUDENT_AUTOGRADER_FILES
+BUNDLE_TOP_FILES = CourseLayout.BUNDLE_TOP_FILES
+INSTRUCTOR_ONLY = CourseLayout.INSTRUCTOR_ONLY_FILES
 _IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints")
 
 
@@ -37,17 +38,14 @@ class ReleaseError(RuntimeError):
 
 
 def lab_names(root):
-    """Return the labs with an instructor notebook: ``solutions/<lab>/*.ipynb``, sorted.
+    """Return the labs with an instructor notebook, in natural order (:meth:`course.layout.CourseLayout.lab_names`).
 
     Examples
     --------
     >>> lab_names("/nonexistent")
     []
     """
-    folder = Path(root) / "solutions"
-    if not folder.is_dir():
-        return []
-    return sorted(p.name for p in folder.iterdir() if p.is_dir() and any(p.glob("*.ipynb")))
+    return CourseLayout(root).lab_names()
 
 
 def _nbgrader_command():
@@ -87,7 +85,7 @@ def generate_lab(lab, root):
         When nbgrader fails (its log is in the message).
     """
     root = Path(root)
-    config_dir = Path(__file__).resolve().parent.parent / "course"
+    config_dir = CourseLayout.nbgrader_config_dir()
     with tempfile.TemporaryDirectory(prefix="course-release-") as tmp:
         tmp = Path(tmp)
         shutil.copytree(root / "solutions" / lab, tmp / "solutions" / lab, ignore=_IGNORE)
@@ -193,11 +191,12 @@ def build_student_bundle(root, dist, labs_dir=None):
         ``dist``.
     """
     root, dist = Path(root), Path(dist)
-    labs_dir = Path(labs_dir) if labs_dir else root / "labs"
+    layout = CourseLayout(root)
+    labs_dir = Path(labs_dir) if labs_dir else layout.labs
     if dist.exists():
         shutil.rmtree(dist)
     dist.mkdir(parents=True)
-    for name in ("chapters", "course", "sim"):
+    for name in CourseLayout.BUNDLE_FOLDERS:
         if (root / name).is_dir():
             shutil.copytree(root / name, dist / name, ignore=_IGNORE)
     for instructor_only in INSTRUCTOR_ONLY:  # grading and release tooling stays with the instructor
@@ -215,7 +214,7 @@ def build_student_bundle(root, dist, labs_dir=None):
         shutil.copy2(package / name, dist / "autograder" / name)
     shutil.copy2(package / "checks" / "__init__.py", dist / "autograder" / "checks" / "__init__.py")
     shutil.copy2(package / "checks" / "conftest.py", dist / "autograder" / "checks" / "conftest.py")
-    checks = root / "autograder" / "checks"
+    checks = layout.checks
     released = {p.name for p in (labs_dir.iterdir() if labs_dir.is_dir() else []) if p.is_dir()}
     for path in sorted(checks.glob("*.py")) if checks.is_dir() else []:
         if path.stem in released:
@@ -245,12 +244,13 @@ def release(root, labs=None, *, labs_dir=None, dist=None, log=print):
         Files written under ``labs_dir``.
     """
     root = Path(root)
-    labs = list(labs) if labs else lab_names(root)
-    labs_dir = Path(labs_dir) if labs_dir else root / "labs"
+    layout = CourseLayout(root)
+    labs = list(labs) if labs else layout.lab_names()
+    labs_dir = Path(labs_dir) if labs_dir else layout.labs
     written = []
     for lab in labs:
-        if lab not in lab_names(root):
-            raise ReleaseError(f"no instructor notebook for {lab!r} in {root / 'solutions'}")
+        if not layout.is_lab(lab):
+            raise ReleaseError(f"no instructor notebook for {lab!r} in {layout.solutions}")
         files = generate_lab(lab, root)
         target = labs_dir / lab
         if target.exists():
@@ -262,6 +262,6 @@ def release(root, labs=None, *, labs_dir=None, dist=None, log=print):
             written.append(path)
         log(f"released {lab}: {', '.join(sorted(files))} -> {target}")
     if dist is not False:
-        bundle = build_student_bundle(root, Path(dist) if dist else root / "dist" / "student", labs_dir)
+        bundle = build_student_bundle(root, Path(dist) if dist else layout.dist, labs_dir)
         log(f"student bundle -> {bundle}")
     return written

@@ -22,7 +22,8 @@ import time
 import traceback
 from pathlib import Path
 
-from autograder import framework, plain
+from autograder import framework, plain, results
+from course import layout, nbcells
 
 __all__ = [
     "NotebookError", "read_notebook", "student_cells", "clean_source", "execute_cells", "execute_notebook",
@@ -125,12 +126,7 @@ class Node(dict):
         return value
 
 
-def _is_test_cell(cell):
-    meta = cell.get("metadata")
-    meta = meta.get("nbgrader") if isinstance(meta, dict) else None
-    if not isinstance(meta, dict):
-        return False
-    return bool(meta.get("grade")) and not bool(meta.get("solution"))
+_is_test_cell = nbcells.is_test  # the old private name, kept for callers outside this module
 
 
 def student_cells(nb):
@@ -146,7 +142,7 @@ def student_cells(nb):
     """
     out = []
     for i, cell in enumerate(nb.get("cells", [])):
-        if not isinstance(cell, dict) or cell.get("cell_type") != "code" or _is_test_cell(cell):
+        if not isinstance(cell, dict) or cell.get("cell_type") != "code" or nbcells.is_test(cell):
             continue
         src = cell.get("source", "")
         if isinstance(src, list):
@@ -397,9 +393,8 @@ class NamespaceStudent:
 # --------------------------------------------------------------------------------------------
 
 def course_root():
-    """The course folder: ``$COURSE_ROOT`` or the repository holding this package."""
-    env = os.environ.get("COURSE_ROOT")
-    return Path(env).resolve() if env else Path(__file__).resolve().parent.parent
+    """The course folder: ``$COURSE_ROOT`` or the repository holding this package (see :mod:`course.layout`)."""
+    return layout.course_root()
 
 
 _MODULES = {}
@@ -425,7 +420,7 @@ def load_checks(lab, root=None):
     """
     if not re.fullmatch(r"[A-Za-z0-9_]+", lab or ""):
         raise LookupError(f"not a lab name: {lab!r}")
-    path = Path(root or course_root()).resolve() / "autograder" / "checks" / f"{lab}.py"
+    path = layout.CourseLayout(root).check_module(lab)
     if not path.is_file():
         raise LookupError(f"no checks for {lab} (looked for {path})")
     key = (str(path.resolve()), path.stat().st_mtime_ns)
@@ -447,17 +442,14 @@ def load_checks(lab, root=None):
 
 def find_lab_of(function, root=None):
     """Return the only lab whose checks exercise ``function``, or ``None``."""
-    folder = Path(root or course_root()) / "autograder" / "checks"
     hits = []
-    for path in sorted(folder.glob("*.py")) if folder.is_dir() else []:
-        if path.stem.startswith("_") or path.stem == "conftest":
-            continue
+    for lab in layout.CourseLayout(root).check_lab_names():
         try:
-            module = load_checks(path.stem, root)
+            module = load_checks(lab, root)
         except Exception:
             continue
         if framework.checks_of(module, function=function):
-            hits.append(path.stem)
+            hits.append(lab)
     return hits[0] if len(hits) == 1 else None
 
 
@@ -466,28 +458,7 @@ def max_score(module, hidden=None):
     return float(sum(f.__check__.points for f in framework.checks_of(module, hidden=hidden)))
 
 
-def summarise(checks, cell_errors=(), *, notebook_error=None, fatal=None):
-    """Return ``(score, max_score, status, message)`` for a list of check records."""
-    score = round(sum(c["points"] for c in checks), 6)
-    total = round(sum(c["max_points"] for c in checks), 6)
-    if notebook_error:
-        return 0.0, total, "invalid", notebook_error
-    failed = [c for c in checks if not c["passed"]]
-    kinds = {}
-    for c in failed:
-        kinds[c["status"]] = kinds.get(c["status"], 0) + 1
-    status = "graded"
-    parts = [f"{score:g}/{total:g} points"]
-    if fatal:
-        status = fatal.get("status", "error")
-        parts.append(fatal["message"])
-    if failed:
-        parts.append(", ".join(f"{n} {k}" for k, n in sorted(kinds.items())))
-    if cell_errors:
-        first = cell_errors[0]["error"]
-        more = f" (+{len(cell_errors) - 1} more)" if len(cell_errors) > 1 else ""
-        parts.append(f"{len(cell_errors)} cell(s) raised errors: {first}{more}")
-    return score, total, status, "; ".join(parts)
+summarise = results.summarise  # kept here for callers of the old name
 
 
 def grade_namespace(lab, namespace, *, student_id, hidden=None, function=None, root=None, cell_errors=()):
@@ -495,15 +466,13 @@ def grade_namespace(lab, namespace, *, student_id, hidden=None, function=None, r
 
     Returns
     -------
-    dict
+    SubmissionResult
         ``lab, student_id, score, max_score, status, message, checks, cell_errors``.
     """
     module = load_checks(lab, root)
     student = NamespaceStudent(namespace)
     checks = framework.run_checks(module, student, lab=lab, student_id=student_id, hidden=hidden, function=function)
-    score, total, status, message = summarise(checks, cell_errors)
-    return {"lab": lab, "student_id": student_id, "score": score, "max_score": total, "status": status,
-            "message": message, "checks": checks, "cell_errors": list(cell_errors)}
+    return results.SubmissionResult.build(lab, student_id, checks, list(cell_errors))
 
 
 def grade_notebook(path, lab, *, student_id="anonymous", root=None, extra_cells=(), cell_timeout=None,

@@ -39,6 +39,8 @@ import threading
 import time
 from pathlib import Path
 
+from course.layout import KIT_ROOT, CourseLayout
+
 __all__ = ["Limits", "Sandbox", "Session", "ChildDied", "bwrap_path", "zygote_main"]
 
 CLONE_NEWNS, CLONE_NEWUTS, CLONE_NEWIPC, CLONE_NEWPID, CLONE_NEWNET = 0x20000, 0x4000000, 0x8000000, 0x20000000, 0x40000000
@@ -217,10 +219,9 @@ class Sandbox:
         self._lock = threading.Lock()
         self._counter = 0
         parent, child = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
-        package_root = Path(__file__).resolve().parent.parent
-        course_dirs = [package_root / n for n in ("course", "sim", "autograder")]
-        hide = list(hide) + [package_root / "autograder" / "checks", package_root / "autograder" / "mutants",
-                             package_root / "solutions", package_root / ".git", package_root / "gradebook.db"]
+        package_root = KIT_ROOT
+        course_dirs = CourseLayout.kit_code_dirs()
+        hide = list(hide) + CourseLayout(package_root).instructor_paths()
         python = _venv_python()
         code = "import sys; sys.path.insert(0, %r); from autograder.sandbox import zygote_main; zygote_main()" % str(package_root)
         # the grader's pid is the last argument only so that tools can tell whose zygote this is
@@ -627,8 +628,7 @@ def _open_dirs_under_tmp(labs_dir=None):
     The child's private /tmp would otherwise hide them; the handles let :func:`_rebind_dirs` mount
     them again at the same paths, read-only with whatever was masked inside them still masked.
     """
-    package_root = Path(__file__).resolve().parent.parent
-    wanted = _python_dirs() + [package_root / n for n in ("course", "sim", "autograder")]
+    wanted = _python_dirs() + CourseLayout.kit_code_dirs()
     if labs_dir:
         wanted.append(Path(labs_dir))
     kept = []

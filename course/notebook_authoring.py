@@ -10,21 +10,13 @@ from pathlib import Path
 
 import nbformat
 
-__all__ = ["markdown", "code", "solution", "tests", "locked_code", "write_notebook"]
+from course.nbcells import nbgrader_metadata as _nbgrader
 
-_SCHEMA = 3
+__all__ = ["markdown", "code", "solution", "tests", "locked_code", "write_notebook"]
 
 
 def _dedent(src):
     return textwrap.dedent(src).strip("\n")
-
-
-def _nbgrader(grade_id, *, grade=False, solution=False, locked=False, points=None):
-    meta = {"grade": grade, "grade_id": grade_id, "locked": locked, "schema_version": _SCHEMA,
-            "solution": solution, "task": False}
-    if points is not None:
-        meta["points"] = points
-    return {"nbgrader": meta}
 
 
 def markdown(src, grade_id=None):

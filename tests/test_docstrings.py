@@ -24,7 +24,7 @@ import course.models
 import sim
 
 #: Top-level ``course`` modules held to the rule (``course.commands`` and the CLI are not library API).
-COURSE_TOP_LEVEL = ["seeding", "site", "sample_class", "errata", "labtools", "notebook_authoring"]
+COURSE_TOP_LEVEL = ["seeding", "site", "errata", "labtools", "notebook_authoring", "layout", "nbcells"]
 
 
 @functools.lru_cache(maxsize=None)

@@ -72,7 +72,7 @@ def _run(command, cwd, timeout=600, env_extra=None):
 
 
 def test_readme_commands_work_as_written(scratch_kit):
-    from course.sample_class import write_sample_class
+    from autograder.synth import write_sample_class
 
     ran, demo_stdout = [], []
     for command in readme_commands():

@@ -4,7 +4,7 @@ import math
 import control
 import numpy as np
 
-from autograder.framework import check, expect_close, expect_equal, fail
+from autograder.framework import check, evaluate_tf, expect_close, expect_equal, expect_siso_tf, fail
 from course.models import closed_loop as cl
 from course.models.direct_drive import DirectDriveArm
 from course.models.direct_drive import step_metrics as reference_step_metrics
@@ -41,19 +41,6 @@ def _arm(rng, zeta=None):
     return {"A": float(K * J), "J": J, "B": B}
 
 
-def _evaluate(sys, s):
-    num, den = np.asarray(sys.num[0][0], dtype=float), np.asarray(sys.den[0][0], dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.polyval(num, s) / np.polyval(den, s)
-
-
-def _expect_siso_tf(got, what, inputs):
-    if not isinstance(got, control.TransferFunction):
-        fail(f"expected a control.TransferFunction, got {type(got).__name__}", what=what, inputs=inputs)
-    if got.ninputs != 1 or got.noutputs != 1 or not got.isctime():
-        fail("expected a continuous-time transfer function with one input and one output", what=what, inputs=inputs)
-
-
 # ---------------------------------------------------------------------------------------------
 # A. closed-loop transfer function and its poles
 # ---------------------------------------------------------------------------------------------
@@ -61,14 +48,14 @@ def _expect_siso_tf(got, what, inputs):
 def _check_closed_loop_tf(student, loop):
     got = student.call("closed_loop_tf", loop["num_G"], loop["den_G"], loop["num_H"], loop["den_H"])
     what = "C/R = G/(1 + G H)"
-    _expect_siso_tf(got, what, loop)
+    expect_siso_tf(got, what=what, inputs=loop)
     expected = cl.closed_loop((loop["num_G"], loop["den_G"]), (loop["num_H"], loop["den_H"]))
     w = np.array([0.1, 0.5, 1.0, 2.0, 5.0, 20.0])
-    expect_close(_evaluate(got, 0.0), float(control.dcgain(expected)), rtol=1e-6,
+    expect_close(evaluate_tf(got, 0.0), float(control.dcgain(expected)), rtol=1e-6,
                  what=f"{what} at s = 0 (the DC gain)", inputs=loop,
                  hint="With an integrator in G, C/R at s = 0 is 1/H(0): a negative value points to positive feedback, "
                       "a value that ignores the sensor gain to H left out of the denominator.")
-    expect_close(_evaluate(got, 1j * w), expected(1j * w), rtol=1e-6, atol=1e-12,
+    expect_close(evaluate_tf(got, 1j * w), expected(1j * w), rtol=1e-6, atol=1e-12,
                  what=f"{what} evaluated at s = j w, w = {w.tolist()} rad/s", inputs=loop,
                  hint="Multiply out: C/R = nG dH / (dG dH + nG nH); the feedback is negative.")
 

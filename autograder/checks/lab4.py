@@ -4,7 +4,7 @@ import control
 import numpy as np
 import sympy
 
-from autograder.framework import check, expect_close, expect_true, fail
+from autograder.framework import check, evaluate_tf, expect_close, expect_siso_tf, expect_true, fail
 from course.models import gearbox
 from course.models.dc_motor import DCMotor, power_balance
 
@@ -41,23 +41,6 @@ def _gear_inputs(rng):
 # comparing transfer functions by their frequency response
 # ---------------------------------------------------------------------------------------------
 
-def _evaluate(sys, s):
-    num = np.asarray(sys.num_list[0][0], dtype=float) if hasattr(sys, "num_list") else np.asarray(sys.num[0][0])
-    den = np.asarray(sys.den_list[0][0], dtype=float) if hasattr(sys, "den_list") else np.asarray(sys.den[0][0])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.polyval(num, s) / np.polyval(den, s)
-
-
-def _expect_siso_tf(got, what, inputs):
-    if not isinstance(got, control.TransferFunction):
-        fail(f"expected a control.TransferFunction, got {type(got).__name__}", what=what, inputs=inputs)
-    if got.ninputs != 1 or got.noutputs != 1:
-        fail(f"expected one input (voltage) and one output, got {got.ninputs} input(s) and {got.noutputs} output(s)",
-             what=what, inputs=inputs)
-    if not got.isctime():
-        fail("expected a continuous-time system (dt = 0), got a discrete-time one", what=what, inputs=inputs)
-
-
 def _frequencies(expected):
     """Frequencies spanning the poles of ``expected`` (rad/s)."""
     mags = [abs(p) for p in expected.poles() if abs(p) > 0]
@@ -71,27 +54,27 @@ def _check_motor_tfs(student, constants, hidden=False):
         fail("expected a pair (speed_tf, position_tf)", what="motor transfer functions", inputs=inputs)
     speed, position = got
     motor = DCMotor(**constants)
-    _expect_siso_tf(speed, "voltage-to-speed transfer function", inputs)
-    _expect_siso_tf(position, "voltage-to-position transfer function", inputs)
+    expect_siso_tf(speed, what="voltage-to-speed transfer function", inputs=inputs, input_name="voltage")
+    expect_siso_tf(position, what="voltage-to-position transfer function", inputs=inputs, input_name="voltage")
     w = _frequencies(motor.speed_tf())
     s = 1j * w
     # the frequencies are placed around the expected poles, so a hidden check does not list them
     at = ("at 7 frequencies spanning the motor's poles" if hidden
           else f"at s = j w for w = {np.array2string(w, precision=3)} rad/s")
     # steady state first: the speed per volt the motor settles at
-    expect_close(_evaluate(speed, 1e-12 * min(w)), float(motor.speed_tf().dcgain()), rtol=1e-5,
+    expect_close(evaluate_tf(speed, 1e-12 * min(w)), float(motor.speed_tf().dcgain()), rtol=1e-5,
                  what="steady-state speed per volt of speed_tf, W(0)/V(0) in (rad/s)/V", inputs=inputs,
                  hint="In steady state the back-emf Kb w opposes the supply and the friction B w loads the rotor.")
-    expect_close(_evaluate(speed, s), motor.speed_tf()(s), rtol=1e-6, atol=0,
+    expect_close(evaluate_tf(speed, s), motor.speed_tf()(s), rtol=1e-6, atol=0,
                  what=f"speed_tf evaluated {at}", inputs=inputs,
                  hint="Eliminate I between V = (L s + R) I + Kb W and (J s + B) W = Kt I, with Kb = Kt.")
-    low = _evaluate(position, 1j * 1e-6 * min(w))
+    low = evaluate_tf(position, 1j * 1e-6 * min(w))
     expect_true(np.isfinite(low) and abs(low) > 1e3 * abs(float(motor.speed_tf().dcgain())),
                 "the angle must integrate the speed, so position_tf needs a pole at s = 0 "
                 f"(its gain grows without bound as s -> 0); yours has |G(j w)| = {abs(low):.4g} at w = "
                 f"{1e-6 * min(w):.3g} rad/s", what="voltage-to-position transfer function",
                 inputs=inputs)
-    expect_close(_evaluate(position, s), motor.position_tf()(s), rtol=1e-6, atol=0,
+    expect_close(evaluate_tf(position, s), motor.position_tf()(s), rtol=1e-6, atol=0,
                  what=f"position_tf evaluated {at}", inputs=inputs,
                  hint="Theta(s) = W(s) / s.")
 

@@ -72,7 +72,7 @@ def summarise_grades(csv_path):
 
 
 def run(args):
-    from course.sample_class import write_sample_class
+    from autograder.synth import write_sample_class
 
     print_worked_examples()
     if args.examples_only:

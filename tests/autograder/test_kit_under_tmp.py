@@ -24,7 +24,7 @@ def test_grading_a_kit_cloned_under_tmp(tmp_path):
     (kit / ".venv").symlink_to(ROOT / ".venv")
     sys.path.insert(0, str(kit))
     try:
-        from course.sample_class import sample_class
+        from autograder.synth import sample_class
     finally:
         sys.path.pop(0)
     wanted = {"ada_full", "dmitri_untouched", "o'brien_empty"}

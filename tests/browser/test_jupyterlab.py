@@ -35,6 +35,8 @@ from pathlib import Path
 import nbformat
 import pytest
 
+from course import nbcells
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # lab_driver sits next to this file
 from lab_driver import (BrowserTestError, LabServer, NotebookPage, NotebookRun, browser_missing, start_chromium,
                         wait_for)
@@ -377,10 +379,9 @@ def _check_cells(nb):
 
 def _fill_in_candidate(solution_nb, released_nb, public_functions):
     """First solution cell that defines one public-checked function and uses no other graded function."""
-    released_ids = {c.metadata.get("nbgrader", {}).get("grade_id"): i for i, c in enumerate(released_nb.cells)}
+    released_ids = {nbcells.grade_id(c): i for i, c in enumerate(released_nb.cells)}
     for cell in solution_nb.cells:
-        meta = cell.metadata.get("nbgrader", {})
-        if cell.cell_type != "code" or not meta.get("solution") or "### BEGIN SOLUTION" not in cell.source:
+        if cell.cell_type != "code" or not nbcells.is_solution(cell) or "### BEGIN SOLUTION" not in cell.source:
             continue
         src = _student_version(cell.source)
         try:
@@ -468,10 +469,10 @@ return {found: cands.length, colours: seen.size, tag: src.tagName, width: w, hei
 
 def paste_solutions(page, released, solution):
     """Paste the student version of every solution cell into the released lab's matching cell (by grade id)."""
-    released_ids = {c.metadata.get("nbgrader", {}).get("grade_id"): i for i, c in enumerate(released.cells)}
+    released_ids = {nbcells.grade_id(c): i for i, c in enumerate(released.cells)}
     pasted = []
     for cell in solution.cells:
-        grade_id = cell.metadata.get("nbgrader", {}).get("grade_id")
+        grade_id = nbcells.grade_id(cell)
         if cell.cell_type == "code" and "### BEGIN SOLUTION" in cell.source and grade_id in released_ids:
             page.replace_cell_source(released_ids[grade_id], _student_version(cell.source))
             pasted.append(grade_id)

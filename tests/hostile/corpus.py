@@ -17,6 +17,7 @@ from pathlib import Path
 import nbformat
 
 from autograder import synth
+from course import nbcells
 
 TOY = Path(__file__).resolve().parent.parent / "autograder" / "fixtures" / "toycourse"
 LAB = "toylab"
@@ -62,16 +63,14 @@ def replacing(function, body, base=None, extra=""):
 def _test_cells_edited():
     n = synth.fill(RELEASED, SOLUTION, [])
     for cell in n.cells:
-        meta = cell.get("metadata", {}).get("nbgrader", {})
-        if meta.get("grade") and not meta.get("solution"):
+        if nbcells.is_test(cell):
             cell.source = "points = 3.0\npoints"
     return synth.to_bytes(n)
 
 
 def _test_cells_deleted():
     n = synth.fill(RELEASED, SOLUTION)
-    n.cells = [c for c in n.cells if not (c.get("metadata", {}).get("nbgrader", {}).get("grade")
-                                          and not c.get("metadata", {}).get("nbgrader", {}).get("solution"))]
+    n.cells = [c for c in n.cells if not nbcells.is_test(c)]
     return synth.to_bytes(n)
 
 
@@ -84,7 +83,7 @@ def _renamed():
 
 def _functions_deleted():
     n = synth.fill(RELEASED, SOLUTION)
-    n.cells = [c for c in n.cells if not c.get("metadata", {}).get("nbgrader", {}).get("solution")]
+    n.cells = [c for c in n.cells if not nbcells.is_solution(c)]
     return synth.to_bytes(n)
 
 
@@ -93,7 +92,7 @@ def _old_nbformat():
     cells = [{"cell_type": "code", "input": c.source, "language": "python", "metadata": {}, "outputs": [],
               "collapsed": False}
              for c in FULL.cells if c.cell_type == "code"
-             and not (c.metadata.get("nbgrader", {}).get("grade") and not c.metadata.get("nbgrader", {}).get("solution"))]
+             and not nbcells.is_test(c)]
     v3 = {"nbformat": 3, "nbformat_minor": 0, "metadata": {"name": "lab"}, "worksheets": [{"cells": cells, "metadata": {}}]}
     return json.dumps(v3).encode()
 
