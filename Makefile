@@ -16,13 +16,13 @@ $(STAMP): requirements.lock pyproject.toml
 venv: $(STAMP)
 
 demo: $(STAMP)
-	MPLBACKEND=Agg $(PY) -m course demo
+	MPLBACKEND=Agg $(PY) -m coursekit demo
 
 test: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m pytest -q -n 2 --dist loadfile
 
 check: $(STAMP)
-	MPLBACKEND=Agg $(PY) -m course check
+	MPLBACKEND=Agg $(PY) -m coursekit check
 
 bench: $(STAMP)
 	MPLBACKEND=Agg $(PY) benchmarks/grading.py

@@ -1,4 +1,4 @@
-"""Allow ``python -m course``."""
-from course.cli import main
+"""Allow ``python -m coursekit``."""
+from coursekit.cli import main
 
 raise SystemExit(main())

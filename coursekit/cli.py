@@ -1,8 +1,11 @@
-"""The ``course`` command: one sub-command per module in :mod:`course.commands`.
+"""The ``course`` command: one sub-command per module in :mod:`coursekit.commands`.
 
-Each module in ``course/commands/`` defines ``HELP`` (one line), ``add_arguments(parser)``
-and ``run(args) -> int``. Only modules that import cleanly are listed, so ``course --help``
-never advertises a command that cannot run.
+Each module in ``coursekit/commands/`` defines ``HELP`` (one line), ``add_arguments(parser)``
+and ``run(args) -> int``, and imports what it needs inside those functions: listing the
+commands imports only these small modules, and only the chosen command's ``add_arguments``
+runs, so ``course --help`` does not load the simulator or the control libraries. A command
+module that fails to import is an error, not a missing command (a missing file is: the student
+bundle leaves the instructor's commands out).
 """
 from __future__ import annotations
 
@@ -11,29 +14,41 @@ import importlib
 import pkgutil
 import sys
 
-import course.commands as _commands
+import coursekit.commands as _commands
 
 __all__ = ["main", "available_commands"]
 
 
-def available_commands():
-    """Return ``{name: module}`` for every sub-command that imports.
+def available_commands(package=None):
+    """Return ``{name: module}`` for every sub-command module of ``package``.
+
+    Parameters
+    ----------
+    package : module, optional
+        The package holding the command modules (default :mod:`coursekit.commands`).
 
     Returns
     -------
     dict
-        Command name (module name with ``_`` as ``-``) to its module.
+        Command name (module name with ``_`` as ``-``) to its module, in name order.
+
+    Raises
+    ------
+    ImportError
+        When a command module does not import (a real bug, never hidden).
+    TypeError
+        When a module lacks ``HELP``, ``add_arguments`` or ``run``.
     """
+    package = package or _commands
     found = {}
-    for info in sorted(pkgutil.iter_modules(_commands.__path__), key=lambda i: i.name):
+    for info in sorted(pkgutil.iter_modules(package.__path__), key=lambda i: i.name):
         if info.name.startswith("_"):
             continue
-        try:
-            module = importlib.import_module(f"course.commands.{info.name}")
-        except ImportError:  # a command whose optional dependency is missing is not offered
-            continue
-        if all(hasattr(module, attr) for attr in ("HELP", "add_arguments", "run")):
-            found[info.name.replace("_", "-")] = module
+        module = importlib.import_module(f"{package.__name__}.{info.name}")
+        missing = [attr for attr in ("HELP", "add_arguments", "run") if not hasattr(module, attr)]
+        if missing:
+            raise TypeError(f"command module {module.__name__} lacks {', '.join(missing)}")
+        found[info.name.replace("_", "-")] = module
     return found
 
 
@@ -50,7 +65,10 @@ def main(argv=None):
     int
         Process exit status.
     """
+    argv = list(sys.argv[1:] if argv is None else argv)
     commands = available_commands()
+    # only the chosen command's arguments are built: building them may import heavy modules
+    chosen = next((a for a in argv if not a.startswith("-")), None)
     parser = argparse.ArgumentParser(
         prog="course",
         description="Feedback-control course kit: demo, chapters, labs, grading and simulation.",
@@ -58,8 +76,9 @@ def main(argv=None):
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, module in commands.items():
         p = sub.add_parser(name, help=module.HELP, description=module.HELP)
-        module.add_arguments(p)
-    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+        if name == chosen:
+            module.add_arguments(p)
+    args = parser.parse_args(argv)
     if not args.command:
         parser.print_help()
         return 2

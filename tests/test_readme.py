@@ -125,7 +125,7 @@ def check_demo_outputs(kit, text, class_size=12):
 def test_simulator_window_starts(scratch_kit):
     """`course sim roger` opens its window (a dummy video driver here) and runs until stopped."""
     env = dict(os.environ, SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy", PYTHONPATH=str(scratch_kit))
-    proc = subprocess.Popen([sys.executable, "-m", "course", "sim", "roger"], cwd=scratch_kit, env=env,
+    proc = subprocess.Popen([sys.executable, "-m", "coursekit", "sim", "roger"], cwd=scratch_kit, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         out, err = proc.communicate(timeout=8)

@@ -14,12 +14,14 @@ def add_arguments(parser):
 
 
 def run(args):
-    from autograder import course_check, release, runner
+    from autograder import course_check
+    from course.layout import CourseLayout
 
-    root = args.root or runner.course_root()
-    labs = args.labs or release.lab_names(root)
+    layout = CourseLayout(args.root)
+    root = layout.root
+    labs = args.labs or layout.lab_names()
     if not labs:
-        print(f"course check: no labs in {root / 'solutions'}")
+        print(f"course check: no labs in {layout.solutions}")
         return 0
     ok = True
     for lab in labs:

@@ -8,10 +8,10 @@ import time
 from collections import Counter
 from pathlib import Path
 
+from course.layout import KIT_ROOT as ROOT
+
 HELP = ("Run the kit end to end: worked examples, chapter site, release, a graded sample class per lab, "
         "and a gradebook summary.")
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 def add_arguments(parser):
@@ -41,7 +41,7 @@ def print_worked_examples():
 
 def _course(*args):
     """Run a ``course`` sub-command in a child process; its progress bars go straight to the terminal."""
-    cmd = [sys.executable, "-m", "course", *map(str, args)]
+    cmd = [sys.executable, "-m", "coursekit", *map(str, args)]
     done = subprocess.run(cmd, cwd=ROOT)
     if done.returncode != 0:
         raise SystemExit(f"course demo: `course {' '.join(map(str, args))}` failed (exit {done.returncode})")
@@ -73,6 +73,7 @@ def summarise_grades(csv_path):
 
 def run(args):
     from autograder.synth import write_sample_class
+    from course.layout import CourseLayout
 
     print_worked_examples()
     if args.examples_only:
@@ -85,12 +86,12 @@ def run(args):
         _course("build", "--jobs", args.jobs)
     print("\n== Releasing the labs through nbgrader ==", flush=True)
     _course("release")
-    labs = sorted(p.name for p in (ROOT / "solutions").glob("lab*") if (p / f"{p.name}.ipynb").exists())
+    labs = CourseLayout(ROOT).lab_names()
     submitted = out / "submitted"
     print(f"\n== Grading a sample class of {args.class_size} students for each of {len(labs)} labs ==", flush=True)
     summaries = {}
     for lab in labs:
-        kinds = write_sample_class(lab, submitted, size=args.class_size)
+        kinds = write_sample_class(lab, submitted, root=ROOT, size=args.class_size)
         print(f"\n{lab}: {len(kinds)} submissions", flush=True)
         _course("grade", lab, submitted, "--out", out / "grades" / lab, "--jobs", args.jobs)
         summaries[lab] = summarise_grades(out / "grades" / lab / "grades.csv")

@@ -14,9 +14,10 @@ def add_arguments(parser):
 
 
 def run(args):
-    from autograder import release, runner
+    from autograder import release
+    from course.layout import course_root
 
-    root = args.root or runner.course_root()
+    root = course_root(args.root)
     try:
         release.release(root, args.labs or None, dist=False if args.no_bundle else args.dist)
     except release.ReleaseError as exc:

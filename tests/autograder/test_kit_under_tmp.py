@@ -10,7 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+from course.layout import KIT_ROOT as ROOT
 
 
 def test_grading_a_kit_cloned_under_tmp(tmp_path):
@@ -18,7 +18,7 @@ def test_grading_a_kit_cloned_under_tmp(tmp_path):
     kit = tmp_path / "kit"
     files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
     for name in files:
-        if name.startswith(("solutions/lab4", "labs/lab4", "autograder/", "course/", "sim/")):
+        if name.startswith(("solutions/lab4", "labs/lab4", "autograder/", "course/", "sim/", "coursekit/")):
             (kit / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(ROOT / name, kit / name)
     (kit / ".venv").symlink_to(ROOT / ".venv")
@@ -33,7 +33,7 @@ def test_grading_a_kit_cloned_under_tmp(tmp_path):
             (kit / "submitted" / sid / "lab4").mkdir(parents=True)
             (kit / "submitted" / sid / "lab4" / "lab4.ipynb").write_bytes(data)
     env = dict(os.environ, PYTHONPATH=str(kit), MPLBACKEND="Agg")
-    done = subprocess.run([str(kit / ".venv" / "bin" / "python"), "-m", "course", "grade", "lab4", "submitted",
+    done = subprocess.run([str(kit / ".venv" / "bin" / "python"), "-m", "coursekit", "grade", "lab4", "submitted",
                            "--out", "out", "--jobs", "2", "--quiet"], cwd=kit, env=env, capture_output=True,
                           text=True, timeout=600)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]

@@ -65,7 +65,7 @@ def test_sigkill_at_random_points_then_resume(tmp_path):
         (subs / sid / corpus.LAB / f"{corpus.LAB}.ipynb").write_bytes(synth.to_bytes(body))
         ids.append(sid)
     out = tmp_path / "crash-safety-out"
-    cmd = [sys.executable, "-m", "course", "grade", corpus.LAB, str(subs), "--out", str(out), "--root", str(corpus.TOY),
+    cmd = [sys.executable, "-m", "coursekit", "grade", corpus.LAB, str(subs), "--out", str(out), "--root", str(corpus.TOY),
            "--jobs", "2", "--quiet", "--cell-timeout", "2", "--call-timeout", "2"]
     env = dict(os.environ, MPLBACKEND="Agg", AUTOGRADER_UID_BASE=str(UIDS.start))
     seen = {}

@@ -8,7 +8,7 @@ import csv
 
 import pytest
 
-from course.cli import main
+from coursekit.cli import main
 from sim.draw import animation_html, capture
 from sim.notebook import BallPlacer
 from sim.scenes import SCENES, build, default_controller
