@@ -5,16 +5,20 @@ import pkgutil
 
 import pytest
 
+import autograder
 import course
+import coursekit
 import sim
 
 
 def _modules():
     names = []
-    for pkg in (course, sim):
+    for pkg in (course, sim, autograder, coursekit):
         for info in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + "."):
-            # nbgrader_config is a configuration script for nbgrader (it calls get_config()), not a module.
-            if ".commands." in info.name or info.name.endswith(("__main__", "nbgrader_config")):
+            # nbgrader_config is a configuration script for nbgrader (it calls get_config()), not a module;
+            # a lab's check module is loaded by the grader from its file, not imported as a library.
+            if ".commands." in info.name or info.name.endswith(("__main__", "nbgrader_config")) \
+                    or info.name.startswith("autograder.checks"):
                 continue
             names.append(info.name)
     return sorted(names)

@@ -32,6 +32,8 @@ def test_writers_give_the_roles_the_readers_see():
     sol = authoring.solution("def f():\n    ### BEGIN SOLUTION\n    return 1\n    ### END SOLUTION", "f")
     test = authoring.tests("grade('f')\ngrade('g')", "test_f", 3)
     md = authoring.markdown("# Lab", grade_id="intro")
+    setup = authoring.locked_code("import numpy as np", "setup")
+    assert nbgrader_utils.is_locked(setup) and nbcells.is_locked(setup) and not nbcells.is_grade(setup)
     assert nbcells.is_solution(sol) and not nbcells.is_test(sol) and not nbcells.is_locked(sol)
     assert nbcells.is_test(test) and nbcells.is_locked(test) and nbcells.points(test) == 3.0
     assert nbcells.is_locked(md) and not nbcells.is_grade(md)

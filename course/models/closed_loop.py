@@ -16,8 +16,6 @@ import control
 import numpy as np
 
 __all__ = [
-    "as_transfer_function",
-    "loop_transfer",
     "closed_loop",
     "error_transfer",
     "characteristic_polynomial",
@@ -58,54 +56,9 @@ def _num_den(system, name="system"):
     return num, den
 
 
-def as_transfer_function(system):
-    """Return ``system`` as a SISO :class:`control.TransferFunction`.
-
-    Parameters
-    ----------
-    system : control.TransferFunction, (num, den) or float
-        Coefficients are listed highest power of ``s`` first.
-
-    Returns
-    -------
-    control.TransferFunction
-
-    Examples
-    --------
-    >>> G = as_transfer_function(([1], [1, 2, 0]))
-    >>> G.den[0][0].tolist()
-    [1.0, 2.0, 0.0]
-    """
-    num, den = _num_den(system)
-    return control.tf(num, den)
-
-
 def _sign_factor(positive):
     # Negative feedback subtracts B from R (E = R - B); positive feedback adds it.
     return 1.0 if positive else -1.0
-
-
-def loop_transfer(G, H=1):
-    """Return the open-loop (loop) transfer function ``G H``.
-
-    Parameters
-    ----------
-    G, H : control.TransferFunction, (num, den) or float
-        Forward and feedback paths.
-
-    Returns
-    -------
-    control.TransferFunction
-
-    Examples
-    --------
-    >>> L = loop_transfer(([2], [1, 1]), ([1], [1, 3]))
-    >>> L.den[0][0].tolist()
-    [1.0, 4.0, 3.0]
-    """
-    nG, dG = _num_den(G, "G")
-    nH, dH = _num_den(H, "H")
-    return control.tf(np.polymul(nG, nH), np.polymul(dG, dH))
 
 
 def characteristic_polynomial(G, H=1, positive=False):

@@ -3,7 +3,7 @@
 Roger is a planar robot seen from above with a fixed round body at the origin, two
 pan-only eyes and two two-link arms. The body frame is the world frame: x ahead,
 y to Roger's left. The left eye and the left arm sit on the +y side. Numbers follow the
-original C simulator (see ``shared/reference/roger.md`` of the course sources).
+original C simulator of Roger-the-Crab, the course sources' robot.
 """
 from __future__ import annotations
 
