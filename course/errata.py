@@ -1,11 +1,11 @@
 """The errata: printed values of the sources that do not follow from their own parameters."""
 from __future__ import annotations
 
-from pathlib import Path
+from course.layout import KIT_ROOT
 
 __all__ = ["ERRATA_PATH", "render_errata"]
 
-ERRATA_PATH = Path(__file__).resolve().parents[1] / "docs" / "errata.md"
+ERRATA_PATH = KIT_ROOT / "docs" / "errata.md"
 
 
 def render_errata(examples=None):

@@ -14,10 +14,12 @@ from pathlib import Path
 
 import nbformat
 
+from course.layout import KIT_ROOT
+
 __all__ = ["CACHE_DIR", "chapter_paths", "chapter_title", "source_fingerprint", "execute_notebook", "render_chapter",
            "build_site"]
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = KIT_ROOT
 #: Executed chapters, keyed by the fingerprint of what they depend on.
 CACHE_DIR = ROOT / "build" / "executed"
 _WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
