@@ -116,3 +116,43 @@ def test_check_rng_depends_on_lab_student_and_check():
              for lab in ("a", "b") for sid in ("x", "y") for name in ("t1", "t2")}
     assert len(set(draws.values())) == len(draws)
     assert fw.check_rng("a", "x", "t1").uniform() == draws[("a", "x", "t1")]
+
+
+# ---- expect_siso_tf / evaluate_tf (shared by the labs' transfer-function checks) -------------
+
+def test_expect_siso_tf_accepts_a_continuous_siso_transfer_function():
+    import control
+
+    G = control.tf([2.0], [1.0, 3.0])
+    assert fw.expect_siso_tf(G, what="G") is G
+
+
+@pytest.mark.parametrize("got, needle", [
+    ([1.0, 2.0], "expected a control.TransferFunction, got list"),
+    ("tf", "got str"),
+    ("mimo", "got 2 input(s) and 1 output(s)"),
+    ("discrete", "continuous-time system (dt = 0)"),
+])
+def test_expect_siso_tf_names_what_is_wrong(got, needle):
+    import control
+
+    if got == "mimo":
+        got = control.tf([[[1.0], [1.0]]], [[[1.0, 1.0], [1.0, 2.0]]])
+    elif got == "discrete":
+        got = control.tf([1.0], [1.0, -0.5], 0.1)
+    with pytest.raises(CheckFailed, match=None) as info:
+        fw.expect_siso_tf(got, what="C/R", input_name="voltage" if needle.startswith("got 2") else None)
+    assert needle in str(info.value) and "C/R" in str(info.value)
+
+
+def test_evaluate_tf_agrees_with_python_control_and_is_quiet_at_a_pole():
+    import warnings
+
+    import control
+
+    G = control.tf([1.0, 2.0], [1.0, 3.0, 0.0])
+    s = 1j * np.array([0.1, 1.0, 10.0])
+    assert np.allclose(fw.evaluate_tf(G, s), G(s), rtol=1e-12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert np.isinf(fw.evaluate_tf(G, 0.0))
