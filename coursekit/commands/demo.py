@@ -1,11 +1,8 @@
 """``course demo``: the kit's main job, end to end."""
 from __future__ import annotations
 
-import csv
-import subprocess
 import sys
 import time
-from collections import Counter
 from pathlib import Path
 
 from course.layout import KIT_ROOT as ROOT
@@ -41,6 +38,8 @@ def print_worked_examples():
 
 def _course(*args):
     """Run a ``course`` sub-command in a child process; its progress bars go straight to the terminal."""
+    import subprocess
+
     cmd = [sys.executable, "-m", "coursekit", *map(str, args)]
     done = subprocess.run(cmd, cwd=ROOT)
     if done.returncode != 0:
@@ -59,6 +58,9 @@ def summarise_grades(csv_path):
     dict
         ``students``, ``max_score``, ``mean``, ``min``, ``max``, ``statuses`` (Counter).
     """
+    import csv
+    from collections import Counter
+
     with open(csv_path, newline="", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
     scores = [float(r["score"]) for r in rows]
