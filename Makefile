@@ -23,13 +23,13 @@ system-test:
 	@tools/system-deps.sh test
 
 demo: system-demo $(STAMP)
-	MPLBACKEND=Agg $(PY) -m course demo
+	MPLBACKEND=Agg $(PY) -m coursekit demo
 
 test: system-test $(STAMP)
 	MPLBACKEND=Agg $(PY) -m pytest -q -n 2 --dist loadfile
 
 check: $(STAMP)
-	MPLBACKEND=Agg $(PY) -m course check
+	MPLBACKEND=Agg $(PY) -m coursekit check
 
 bench: $(STAMP)
 	MPLBACKEND=Agg $(PY) benchmarks/grading.py

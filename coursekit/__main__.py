@@ -1,0 +1,4 @@
+"""Allow ``python -m coursekit``."""
+from coursekit.cli import main
+
+raise SystemExit(main())
