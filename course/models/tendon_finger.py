@@ -77,6 +77,10 @@ __all__ = [
     "time_scale_ratio",
     "slow_pole_error",
     "singular_perturbation_holds",
+    "singular_perturbation_test",
+    "SP_MIN_RATIO",
+    "SP_MAX_ERROR",
+    "link_damping_ratio",
     "force_lyapunov",
     "impedance_lyapunov",
     "force_error_matrix",
@@ -96,9 +100,49 @@ __all__ = [
 #: Control delay of the thesis's finger (sec. 11.2), seconds.
 CONTROL_DELAY = 333e-6
 
+#: Smallest time-scale ratio ``1/epsilon`` at which the two-time-scale picture is trusted (chapter 8, lab 5).
+SP_MIN_RATIO = 5.0
+#: Largest relative slow-pole error at which the reduced model is trusted (chapter 8, lab 5).
+SP_MAX_ERROR = 0.2
+
 _R = 5e-3                       # pulley radius (motor and joint), m -- assumed
 _NOMINAL_PRETENSION = 20.0      # N -- assumed; at it the joint stiffness is Table 12.1's k
 _S_C = 2e-3                     # stiffening length of the tendon law, m -- assumed
+
+_LINK_VISCOUS = 2e-5            # Nm s/rad -- assumed, see _LINK_VISCOUS_NOTE
+
+
+def link_damping_ratio(d_q, stiffness, inertia=TABLE_12_1["m"]):
+    """Damping ratio ``d_q / (2 sqrt(k M))`` of a link of inertia ``M`` on a spring ``k`` with viscous friction ``d_q``.
+
+    Parameters
+    ----------
+    d_q : float
+        Joint viscous friction, Nm s/rad.
+    stiffness : float
+        Spring (mechanical or impedance) stiffness, Nm/rad.
+    inertia : float, optional
+        Link inertia, kg m^2 (Table 12.1's ``m`` by default).
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> round(link_damping_ratio(1.2e-3, 4e-3), 3)
+    15.0
+    """
+    return float(d_q / (2.0 * np.sqrt(stiffness * inertia)))
+
+
+# Why the finger's joint friction is not Table 12.1's (computed, so the numbers cannot drift from the values).
+_LINK_VISCOUS_NOTE = (
+    f"assumed; Table 12.1's d_q = {TABLE_12_1['d_q']:g} gives this light link a damping ratio of "
+    f"{link_damping_ratio(TABLE_12_1['d_q'], TABLE_12_1['k']):.2f} on the {TABLE_12_1['k']:g} Nm/rad spring and "
+    f"{link_damping_ratio(TABLE_12_1['d_q'], 4e-3):.0f} on a 4e-3 Nm/rad impedance, so no impedance could be felt; "
+    f"{_LINK_VISCOUS:g} gives {link_damping_ratio(_LINK_VISCOUS, TABLE_12_1['k']):.3f} on the spring. "
+    "Chapters 9-10's flexible joint keeps Table 12.1's value: a different joint")
 
 #: Every parameter of :func:`default_finger`, with its value, unit and where it comes from.
 PARAMETERS = {
@@ -112,7 +156,7 @@ PARAMETERS = {
     "stiffening_length": (_S_C, "m", "assumed (tendon law phi' = k0 + phi/s_c)"),
     "motor_coulomb": (0.02, "Nm", "assumed"),
     "coulomb_velocity": (0.05, "rad/s", "assumed (tanh smoothing of the Coulomb friction)"),
-    "link_viscous": (2e-5, "Nm s/rad", "assumed (Table 12.1's d_q = 1.2e-3 would overdamp the link 60 times over)"),
+    "link_viscous": (_LINK_VISCOUS, "Nm s/rad", _LINK_VISCOUS_NOTE),
     "control_delay": (CONTROL_DELAY, "s", "sec. 11.2"),
     "sample_time": (CONTROL_DELAY, "s", "assumed: one sample of delay at a 3 kHz rate"),
 }
@@ -1184,8 +1228,64 @@ def slow_pole_error(ctrl, A=None):
     return float(max(np.abs(slow - p).min() / abs(p) for p in red))
 
 
-def singular_perturbation_holds(ctrl, min_ratio=5.0, max_error=0.2):
-    """Whether the two-time-scale reduction describes the loop: separated time scales and slow poles as designed.
+def singular_perturbation_test(A_closed, fast_poles, M, Kp_imp, Kd_imp, D_q, spectral_radius,
+                               min_ratio=SP_MIN_RATIO, max_error=SP_MAX_ERROR):
+    """The kit's one definition of "the singular-perturbation picture holds", from arrays (lab 5 part D).
+
+    Three conditions, all needed:
+
+    1. the time scales are separated: ``min |fast pole| / max |reduced pole| >= min_ratio``;
+    2. the reduced model describes the full loop: for each pole ``p`` of ``M s^2 + (Kd_imp + D_q) s + Kp_imp``,
+       the distance to the nearest of the ``2n`` slowest eigenvalues of ``A_closed``, over ``|p|``; the largest
+       of these (the *slow-pole error*) is ``<= max_error``;
+    3. the loop that really runs (sampled, with its delay) is stable: ``spectral_radius < 1``.
+
+    Parameters
+    ----------
+    A_closed : array_like, shape (N, N)
+        State matrix of the whole linearised loop (:func:`closed_loop_matrix`).
+    fast_poles : array_like
+        Poles of the force loop with the link frozen (:func:`boundary_layer_poles`).
+    M, Kp_imp, Kd_imp, D_q : float or array_like, shape (n, n)
+        Link inertia, impedance stiffness and damping, joint friction.
+    spectral_radius : float
+        Spectral radius of the sampled, delayed loop (:func:`sampled_spectral_radius`).
+    min_ratio, max_error : float, optional
+        Thresholds, :data:`SP_MIN_RATIO` and :data:`SP_MAX_ERROR` by default.
+
+    Returns
+    -------
+    (bool, dict)
+        The verdict and ``{"ratio", "error", "spectral_radius"}``.
+
+    Examples
+    --------
+    >>> A = np.diag([-10.0, -10.0, -1000.0, -1000.0])
+    >>> singular_perturbation_test(A, [-1000.0, -1000.0], 1.0, 100.0, 20.0, 0.0, 0.5)[0]
+    True
+    >>> singular_perturbation_test(A, [-1000.0, -1000.0], 1.0, 100.0, 20.0, 0.0, 1.02)[0]
+    False
+    """
+    M, Kpi, Kdi, Dq = (np.atleast_2d(np.asarray(v, float)) for v in (M, Kp_imp, Kd_imp, D_q))
+    n = M.shape[0]
+    if Dq.shape != M.shape:     # a joint friction given per joint
+        Dq = np.diag(np.ravel(Dq)) if Dq.size == n else Dq * np.eye(n)
+    Mi = np.linalg.inv(M)
+    red = np.linalg.eigvals(np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ Kpi, -Mi @ (Kdi + Dq)]]))
+    full = np.linalg.eigvals(np.asarray(A_closed, float))
+    slow = full[np.argsort(np.abs(full))][:2 * n]
+    error = float(max(np.abs(slow - p).min() / abs(p) for p in red))
+    ratio = float(np.abs(np.asarray(fast_poles)).min() / np.abs(red).max())
+    rho = float(spectral_radius)
+    ok = bool(ratio >= min_ratio and error <= max_error and rho < 1.0)
+    return ok, {"ratio": ratio, "error": error, "spectral_radius": rho}
+
+
+def singular_perturbation_holds(ctrl, min_ratio=SP_MIN_RATIO, max_error=SP_MAX_ERROR, sample_time=CONTROL_DELAY,
+                                delay_samples=1):
+    """Whether the two-time-scale reduction describes the loop (:func:`singular_perturbation_test` on a controller).
+
+    Separated time scales, slow poles as designed, and a sampled, delayed loop that is stable.
 
     Parameters
     ----------
@@ -1194,22 +1294,29 @@ def singular_perturbation_holds(ctrl, min_ratio=5.0, max_error=0.2):
         Smallest acceptable :func:`time_scale_ratio`.
     max_error : float
         Largest acceptable :func:`slow_pole_error`.
+    sample_time : float, optional
+        Control sample time, s (:func:`sampled_spectral_radius`).
+    delay_samples : int, optional
+        Delay in whole samples.
 
     Returns
     -------
     (bool, dict)
-        The verdict and ``{"ratio": ..., "error": ...}``.
+        The verdict and ``{"ratio": ..., "error": ..., "spectral_radius": ...}``.
 
     Examples
     --------
     >>> fg = default_finger()
     >>> Kp, Kd = force_gains_for_bandwidth(fg, 1000.0)
     >>> ok, info = singular_perturbation_holds(FingerController(fg, Kp, Kd, 4e-3, 2.4e-5))
-    >>> ok, round(info["ratio"], 6)
-    (False, 10.0)
+    >>> ok, round(info["ratio"], 6), round(info["error"], 3)
+    (False, 10.0, 0.419)
     """
-    ratio, error = time_scale_ratio(ctrl), slow_pole_error(ctrl)
-    return bool(ratio >= min_ratio and error <= max_error), {"ratio": ratio, "error": error}
+    fg = ctrl.finger
+    return singular_perturbation_test(closed_loop_matrix(ctrl), boundary_layer_poles(ctrl), fg.link_inertia,
+                                      ctrl.Kp_imp, ctrl.Kd_imp, fg.link_viscous,
+                                      sampled_spectral_radius(ctrl, sample_time, delay_samples),
+                                      min_ratio, max_error)
 
 
 def force_lyapunov(finger, theta, theta_dot, theta_des, Kp, q=0.0):

@@ -271,9 +271,49 @@ def test_slow_pole_error_grows_with_pretension_and_matches_fourth_order_model(fi
 def test_slow_pole_error_vanishes_as_force_loop_gets_faster(finger):
     errors = [tf.slow_pole_error(_ctrl(finger, omega=w, k_imp=1e-3, pretension=5.0)) for w in (300, 1e3, 3e3, 1e4, 3e4)]
     assert np.all(np.diff(errors) < 0) and errors[-1] < 0.05
-    ok, info = tf.singular_perturbation_holds(_ctrl(finger, omega=3e4, k_imp=1e-3, pretension=5.0))
-    assert ok and info["ratio"] > 5
+    # a 30 000 rad/s force loop separates the scales, but only a much faster sampler than the finger's runs it
+    ok, info = tf.singular_perturbation_holds(_ctrl(finger, omega=3e4, k_imp=1e-3, pretension=5.0), sample_time=1e-6)
+    assert ok and info["ratio"] > 5 and info["spectral_radius"] < 1
     assert not tf.singular_perturbation_holds(_ctrl(finger, omega=300.0, pretension=42.0))[0]
+
+
+def test_singular_perturbation_needs_the_delayed_loop_stable(finger):
+    # separated scales and a small slow-pole error do not help when the sampled loop with its delay is unstable
+    ctrl = _ctrl(finger, omega=3e4, k_imp=1e-3, pretension=5.0)
+    ok, info = tf.singular_perturbation_holds(ctrl)
+    assert info["ratio"] > tf.SP_MIN_RATIO and info["error"] < tf.SP_MAX_ERROR
+    assert info["spectral_radius"] > 1 and not ok
+
+
+def test_singular_perturbation_test_is_the_controller_verdict(finger):
+    # the array-level definition (lab 5 part D) and the controller-level one give the same verdict and numbers
+    for omega, p in ((1000.0, 20.0), (1300.0, 41.8), (1200.0, 5.0)):
+        ctrl = _ctrl(finger, omega=omega, k_imp=4e-3, pretension=p)
+        ok, info = tf.singular_perturbation_holds(ctrl)
+        ok2, info2 = tf.singular_perturbation_test(
+            tf.closed_loop_matrix(ctrl), tf.boundary_layer_poles(ctrl), finger.link_inertia[0, 0], ctrl.Kp_imp,
+            ctrl.Kd_imp, finger.link_viscous[0], tf.sampled_spectral_radius(ctrl))
+        assert ok == ok2
+        assert info2["error"] == pytest.approx(tf.slow_pole_error(ctrl), rel=1e-12)
+        assert info2["ratio"] == pytest.approx(tf.time_scale_ratio(ctrl), rel=1e-12)
+        assert info == pytest.approx(info2, rel=1e-12)
+
+
+def test_nominal_chapter_controller_fails_its_own_test(finger):
+    # issue 16 item 2: the chapter's 1000 rad/s loop at 20 N misses the 0.2 tolerance; 1300 rad/s at the stiff
+    # end of the thesis range is unstable with the 333 us delay (lab 5's seeded range reached it)
+    ok, info = tf.singular_perturbation_holds(_ctrl(finger, omega=1000.0, k_imp=4e-3, pretension=20.0))
+    assert not ok and info["error"] == pytest.approx(0.419, abs=5e-4) and info["ratio"] >= tf.SP_MIN_RATIO
+    ok, info = tf.singular_perturbation_holds(_ctrl(finger, omega=1300.0, k_imp=4e-3, pretension=41.8))
+    assert not ok and info["spectral_radius"] == pytest.approx(1.026, abs=5e-4)
+
+
+def test_link_damping_note_is_computed():
+    # issue 16 item 4: Table 12.1's d_q on this link is zeta 1.22 on the spring and 15 on a 4e-3 impedance
+    note = tf.PARAMETERS["link_viscous"][2]
+    assert tf.link_damping_ratio(1.2e-3, 0.605) == pytest.approx(1.2197, abs=1e-4)
+    assert tf.link_damping_ratio(1.2e-3, 4e-3) == pytest.approx(15.0, rel=1e-9)
+    assert "1.22" in note and " 15 " in note and "60 times" not in note
 
 
 # --- cascade: Schur complement -------------------------------------------------------------------
