@@ -7,13 +7,17 @@ trajectories) and records whether the printed form holds.
 """
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import scipy.integrate
 
 from course.examples import WorkedExample
 from course.models import tendon_finger as tf
+from course.models.flexible_joint import TABLE_12_1
 
-__all__ = ["worked_examples", "nominal_controller", "lyapunov_along_held_loop", "printed_W_is_never_positive"]
+__all__ = ["worked_examples", "nominal_controller", "lyapunov_along_held_loop", "printed_W_is_never_positive",
+           "measured_ff_frequency"]
 
 SOURCE = "thesis (seed 000), ch. 11"
 
@@ -86,6 +90,31 @@ def lyapunov_along_held_loop(feedforward="desired", over_compensation=1.0, t_fin
     sol = scipy.integrate.solve_ivp(rhs, (0, t_final), x0, t_eval=t, rtol=1e-10, atol=1e-12)
     V = np.array([tf.force_lyapunov(fg, a, b, th_des, Kp) for a, b in zip(sol.y[:2].T, sol.y[2:].T)])
     return sol.t, V
+
+
+def measured_ff_frequency(omega=60.0):
+    """Natural frequency (rad/s) of the clamped force loop when the *measured* tendon force is fed forward.
+
+    With ``f_ff = f_t`` the tendon force cancels in ``B theta'' = -r f_t + r (f_ff + Kp (theta_des - theta) -
+    Kd theta')``, leaving ``B s^2 + r Kd s + r Kp = 0``: a stable PD loop at ``sqrt(r Kp / B)``, exact at rest.
+
+    Parameters
+    ----------
+    omega : float, optional
+        Force-loop tuning of :func:`~course.models.tendon_finger.force_gains_for_bandwidth`, rad/s.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> round(measured_ff_frequency(), 1)
+    58.7
+    """
+    fg = tf.default_finger()
+    Kp, _ = tf.force_gains_for_bandwidth(fg, omega)
+    return float(np.sqrt(fg.pulley[0] * Kp[0] / fg.motor_inertia[0]))
 
 
 def printed_W_is_never_positive(trials=200, seed=0):
@@ -294,8 +323,11 @@ def worked_examples():
         agrees=bool(dV_meas <= 0),
         note=("Eq. 11.3 feeds forward the measured tendon force f_t, yet the derivation 11.7-11.8 and Fig. 11.1a "
               "use the desired force f_t,des; only with f_t,des is eq. 11.5 a Lyapunov function "
-              "(V' = -theta'^T E K_d theta' <= 0). With f_t fed forward V' can be positive. The kit feeds "
-              "forward f_t,des."),
+              "(V' = -theta'^T E K_d theta' <= 0). With f_t fed forward V' can be positive, but the printed law is "
+              f"not wrong as a controller: with the joint clamped, the measured force cancels the tendon and the "
+              f"motor loop is the linear PD B theta'' = r Kp (theta_des - theta) - r Kd theta' (natural frequency "
+              f"{measured_ff_frequency():.1f} rad/s for the 60 rad/s soft tuning of chapter 8), stable and exact at "
+              "rest; only the energy proof of eq. 11.5 needs f_t,des. The kit feeds forward f_t,des."),
     ))
 
     # -- eq. 11.8: sign of the friction terms ------------------------------------------------------
@@ -334,6 +366,65 @@ def worked_examples():
         agrees=bool(np.allclose(grad_Vk, 0.0)),
         note=("Gamma's gradient vanishes at theta_des because the spring gradient there is subtracted; the spring "
               "gradient itself is E^T f_des, not zero."),
+    ))
+
+    # -- departures of the kit from the printed law and values -------------------------------------
+    def slowest(c):
+        ev = np.linalg.eigvals(tf.closed_loop_matrix(c))
+        return ev[np.argsort(np.abs(ev))][0]
+    p_motor = slowest(dataclasses.replace(ctrl, relative_damping=False))
+    p_rel = slowest(ctrl)
+    red = tf.reduced_poles(ctrl)
+    out.append(WorkedExample(
+        key="tendon.eq_11_3_relative_damping",
+        title="Damping term of the force controller under a moving link (eq. 11.3; kit's chapter 8 and lab 5 A)",
+        source=f"{SOURCE}, eq. 11.3",
+        printed="-K_d theta' (pure motor damping)",
+        computed=(f"nominal cascade (1000 rad/s, 4e-3 Nm/rad, 20 N): slowest closed-loop pole {p_motor.real:.3f} 1/s "
+                  f"with -K_d theta', {p_rel.real:.1f}{p_rel.imag:+.1f}i 1/s with K_d (E^-1 P q' - theta'); the "
+                  f"reduced model asks for {red[0].real:.1f} +- {abs(red[0].imag):.1f}i 1/s"),
+        # the printed law is kept only if its slowest pole is as close to the designed link as the kit's
+        agrees=bool(np.abs(red - p_motor).min() <= np.abs(red - p_rel).min()),
+        note=("With the joint moving, pure motor damping -K_d theta' also brakes the motor motion that keeps the "
+              "stretch constant, so the joint feels the motor damper through the tendon and the link crawls. The kit "
+              "damps the motor relative to that motion, K_d (E^-1 P q' - theta'), in every cascade result of chapter 8 "
+              "and in lab 5 part A; with the link clamped (q' = 0) the two laws coincide."),
+    ))
+
+    Kpi, Kdi = ctrl.Kp_imp, ctrl.Kd_imp
+    M = float(fg.link_inertia[0, 0])
+    zeta_gain = Kdi / (2 * np.sqrt(Kpi * M))
+    zeta_link = (Kdi + fg.link_viscous[0]) / (2 * np.sqrt(Kpi * M))
+    zeta_red = float(-red[0].real / abs(red[0]))
+    out.append(WorkedExample(
+        key="tendon.eq_11_4_no_friction_compensation",
+        title="Joint friction in the impedance law (eq. 11.4; kit's FingerController and reduced model)",
+        source=f"{SOURCE}, eq. 11.4",
+        printed="tau_des = M q''_des + C q'_des + K_p,imp (q_des - q) + K_d,imp (q'_des - q') + b_hat_q + g",
+        computed=(f"the kit leaves out b_hat_q, so the link is damped by K_d,imp + D_q: the impedance gain alone "
+                  f"gives zeta = {zeta_gain:.2f}, the link {zeta_link:.2f} (reduced-model poles: {zeta_red:.2f})"),
+        agrees=False,
+        note=("The kit does not compensate the joint friction (its estimate would have to come from a joint "
+              "velocity the finger does not measure well); the joint friction then adds to the impedance damping. "
+              "impedance_gains(..., zeta=0.3) sets only the gain, and the damping ratio the link is designed to "
+              f"have is {zeta_link:.2f}, with a step overshoot of "
+              f"{100 * np.exp(-np.pi * zeta_link / np.sqrt(1 - zeta_link**2)):.1f} % in the reduced model."),
+    ))
+
+    out.append(WorkedExample(
+        key="tendon.link_viscous_value",
+        title="Joint friction of the finger versus Table 12.1's d_q",
+        source="thesis (seed 000), Table 12.1 (used for chapter 11's finger)",
+        printed=f"d_q = {TABLE_12_1['d_q']:g} Nm s/rad",
+        computed=(f"kit's finger: D_q = {fg.link_viscous[0]:g} Nm s/rad; with Table 12.1's value the link's damping "
+                  f"ratio would be {tf.link_damping_ratio(TABLE_12_1['d_q'], TABLE_12_1['k']):.2f} on the "
+                  f"{TABLE_12_1['k']:g} Nm/rad spring and {tf.link_damping_ratio(TABLE_12_1['d_q'], Kpi):.0f} on the "
+                  f"{Kpi:g} Nm/rad impedance"),
+        agrees=bool(np.isclose(fg.link_viscous[0], TABLE_12_1["d_q"])),
+        note=("The thesis gives no joint friction for the finger of chapter 11; Table 12.1's flexible joint would "
+              "over-damp this light link so that no impedance could be felt, so the kit assumes "
+              f"{fg.link_viscous[0]:g} Nm s/rad for the finger (chapter 8, lab 5). Chapters 9-10 keep Table 12.1's "
+              "value for the flexible joint of the pole-placement and LQR studies: they are different joints."),
     ))
 
     # -- claims of sec. 11.6 ------------------------------------------------------------------------
