@@ -19,6 +19,8 @@ def _force_inputs(rng, m=2):
         "theta": theta,
         "theta_dot": rng.choice([-1.0, 1.0], m) * rng.uniform(0.5, 5.0, m),
         "theta_des": theta + rng.uniform(-0.05, 0.05, m),
+        # the motor motion that keeps the stretch constant while the joint moves (E^-1 P q'), of either sign
+        "theta_dot_des": rng.choice([-1.0, 1.0], m) * rng.uniform(0.5, 5.0, m),
         "f_des": rng.uniform(5.0, 40.0, m),
         "pulley": r,
         "Kp": float(rng.uniform(500.0, 5000.0)),
@@ -31,7 +33,7 @@ def _force_inputs(rng, m=2):
 def _reference_force_torque(a):
     b_hat = tf.friction_compensation(a["theta_dot"], a["pulley"], a["viscous"], a["coulomb"])
     return tf.force_control_torque(a["theta"], a["theta_dot"], a["theta_des"], a["f_des"], a["pulley"],
-                                   a["Kp"], a["Kd"], b_hat)
+                                   a["Kp"], a["Kd"], b_hat, theta_dot_des=a["theta_dot_des"])
 
 
 def _impedance_inputs(rng, n):
@@ -79,16 +81,18 @@ def _cascade_inputs(rng, n, m):
 # A. tendon force PD law
 # ---------------------------------------------------------------------------------------------
 
-_FORCE_ARGS = ("theta", "theta_dot", "theta_des", "f_des", "pulley", "Kp", "Kd", "viscous", "coulomb")
+_FORCE_ARGS = ("theta", "theta_dot", "theta_des", "theta_dot_des", "f_des", "pulley", "Kp", "Kd", "viscous",
+               "coulomb")
 
 
 def _check_force(student, a):
     got = student.call("tendon_force_torque", *[a[k] for k in _FORCE_ARGS])
     expect_close(got, _reference_force_torque(a), rtol=1e-8, atol=1e-12, what="motor torques tau_m in N m",
                  inputs=a, function="tendon_force_torque",
-                 hint="Inside the bracket everything is a tendon force (N): the feedforward f_des, the PD terms, and "
-                      "the friction estimate (viscous theta' + coulomb sign(theta')) divided by the pulley radius; "
-                      "E^T turns the bracket into torques.")
+                 hint="Inside the bracket everything is a tendon force (N): the feedforward f_des, the PD terms "
+                      "(the damping acts on theta_dot_des - theta_dot, not on theta_dot alone), and the friction "
+                      "estimate (viscous theta' + coulomb sign(theta')) divided by the pulley radius; E^T turns the "
+                      "bracket into torques.")
 
 
 @check("tendon_force_torque", points=1)
@@ -102,7 +106,11 @@ def test_force_torque_hidden(student, rng):
         _check_force(student, _force_inputs(rng, m))
     # at rest on target only the feedforward is left: tau = r f_des
     a = _force_inputs(rng)
-    a["theta_des"], a["theta_dot"] = a["theta"].copy(), np.zeros(2)
+    a["theta_des"], a["theta_dot"], a["theta_dot_des"] = a["theta"].copy(), np.zeros(2), np.zeros(2)
+    _check_force(student, a)
+    # on target and moving with the joint at constant stretch: the damping term vanishes, friction compensation stays
+    a = _force_inputs(rng)
+    a["theta_des"], a["theta_dot_des"] = a["theta"].copy(), a["theta_dot"].copy()
     _check_force(student, a)
 
 
@@ -176,45 +184,91 @@ def test_tendon_forces_hidden(student, rng):
 # D. is the singular-perturbation assumption valid?
 # ---------------------------------------------------------------------------------------------
 
-def _check_sp(student, ctrl, tolerance):
+def _sp_case(ctrl):
+    """The arrays part D is given for a controller, and the kit's verdict inputs."""
     fg = ctrl.finger
-    A = tf.closed_loop_matrix(ctrl)
-    M, Dq = float(fg.link_inertia[0, 0]), float(fg.link_viscous[0])
-    inputs = {"A_closed": f"6x6 matrix (pretension {ctrl.pretension:.1f} N)", "M": M, "Kp_imp": ctrl.Kp_imp,
-              "Kd_imp": ctrl.Kd_imp, "D_q": Dq, "tolerance": tolerance}
-    got = student.call("singular_perturbation_holds", A, M, ctrl.Kp_imp, ctrl.Kd_imp, Dq, tolerance)
-    if not (isinstance(got, (tuple, list)) and len(got) == 2):
-        fail("expected a pair (holds, error)", what="singular-perturbation verdict", inputs=inputs,
+    return {"A_closed": tf.closed_loop_matrix(ctrl), "fast_poles": tf.boundary_layer_poles(ctrl),
+            "M": float(fg.link_inertia[0, 0]), "Kp_imp": float(ctrl.Kp_imp), "Kd_imp": float(ctrl.Kd_imp),
+            "D_q": float(fg.link_viscous[0]), "spectral_radius": tf.sampled_spectral_radius(ctrl)}
+
+
+def _check_sp(student, ctrl, min_ratio=tf.SP_MIN_RATIO, max_error=tf.SP_MAX_ERROR):
+    a = _sp_case(ctrl)
+    order = ("A_closed", "fast_poles", "M", "Kp_imp", "Kd_imp", "D_q", "spectral_radius")
+    inputs = dict(a, A_closed=f"6x6 matrix (pretension {ctrl.pretension:.1f} N)",
+                  fast_poles=np.round(a["fast_poles"], 1), min_ratio=min_ratio, max_error=max_error)
+    got = student.call("singular_perturbation_holds", *[a[k] for k in order], min_ratio, max_error)
+    if not (isinstance(got, (tuple, list)) and len(got) == 3):
+        fail("expected a triple (holds, error, ratio)", what="singular-perturbation verdict", inputs=inputs,
              function="singular_perturbation_holds")
-    holds, error = got
-    expected = tf.slow_pole_error(ctrl, A=A)
-    expect_close(error, expected, rtol=1e-6, atol=1e-12,
+    holds, error, ratio = got
+    ok, info = tf.singular_perturbation_test(*[a[k] for k in order], min_ratio=min_ratio, max_error=max_error)
+    expect_close(error, info["error"], rtol=1e-6, atol=1e-12,
                  what="slow-pole error: for each reduced-model pole p, the distance to the nearest of the 2 slowest "
                       "closed-loop poles, divided by |p|; the largest of these",
                  inputs=inputs, function="singular_perturbation_holds",
                  hint="The reduced model is M s^2 + (Kd_imp + D_q) s + Kp_imp = 0; 'slowest' means smallest |pole|.")
+    expect_close(ratio, info["ratio"], rtol=1e-6, atol=1e-12,
+                 what="time-scale ratio: smallest |fast pole| over largest |reduced-model pole|",
+                 inputs=inputs, function="singular_perturbation_holds")
     if not isinstance(holds, (bool, np.bool_)):
         fail(f"expected holds to be True or False, got {type(holds).__name__}", what="singular-perturbation verdict",
              inputs=inputs, function="singular_perturbation_holds")
-    expect_close(float(bool(holds)), float(expected <= tolerance), what="verdict (1 = holds): error <= tolerance",
-                 inputs=inputs, function="singular_perturbation_holds")
+    expect_close(float(bool(holds)), float(ok),
+                 what="verdict (1 = holds): ratio >= min_ratio, error <= max_error and spectral_radius < 1",
+                 inputs=inputs, function="singular_perturbation_holds",
+                 hint="All three conditions are needed; a loop the delay destabilises fails whatever its poles.")
+
+
+def _stable_controller(rng):
+    """A controller whose sampled loop is stable (force loop below the delay's limit)."""
+    fg = tf.default_finger()
+    Kp, Kd = tf.force_gains_for_bandwidth(fg, float(rng.uniform(900.0, 1050.0)))
+    Kpi, Kdi = tf.impedance_gains(fg, float(rng.uniform(2e-3, 6e-3)), float(rng.uniform(0.25, 0.4)))
+    return tf.FingerController(fg, Kp, Kd, Kpi, Kdi, pretension=float(rng.uniform(5.0, 30.0)))
+
+
+def _unstable_controller(rng):
+    """A fast force loop at a high pretension: the 333 us delay destabilises it (lab 5's seeded range reaches it)."""
+    fg = tf.default_finger()
+    Kp, Kd = tf.force_gains_for_bandwidth(fg, float(rng.uniform(1250.0, 1350.0)))
+    Kpi, Kdi = tf.impedance_gains(fg, float(rng.uniform(2e-3, 6e-3)), float(rng.uniform(0.25, 0.4)))
+    return tf.FingerController(fg, Kp, Kd, Kpi, Kdi, pretension=float(rng.uniform(50.0, 60.0)))
 
 
 @check("singular_perturbation_holds", points=1)
 def test_sp_public(student, rng):
-    ctrl = _controller(rng)
-    _check_sp(student, ctrl, float(tf.slow_pole_error(ctrl) * rng.choice([0.8, 1.25])))
+    ctrl = _stable_controller(rng)
+    ok, info = tf.singular_perturbation_holds(ctrl)
+    # thresholds just either side of this loop's error and ratio: each condition alone decides one verdict
+    _check_sp(student, ctrl, min_ratio=0.5 * info["ratio"], max_error=1.25 * info["error"])   # holds
+    _check_sp(student, ctrl, min_ratio=0.5 * info["ratio"], max_error=0.8 * info["error"])    # error too large
+    _check_sp(student, ctrl)                                                                    # the chapter's
 
 
 @check("singular_perturbation_holds", points=2, hidden=True)
 def test_sp_hidden(student, rng):
+    ctrl = _stable_controller(rng)
+    ok, info = tf.singular_perturbation_holds(ctrl)
+    _check_sp(student, ctrl, min_ratio=1.25 * info["ratio"], max_error=2.0 * info["error"])   # scales too close
+    # error and ratio pass, the delayed loop does not
+    bad = _unstable_controller(rng)
+    ok, info = tf.singular_perturbation_holds(bad)   # spectral radius > 1 over the whole drawn range (tests)
+    _check_sp(student, bad, min_ratio=0.5 * info["ratio"], max_error=2.0 * info["error"])
+    # the two tendons tuned to different bandwidths and an over-damped impedance: the fast poles and the reduced
+    # poles each have different magnitudes, so "smallest" and "largest" in the ratio matter
+    fg = tf.default_finger()
+    w1, w2 = float(rng.uniform(850.0, 950.0)), float(rng.uniform(1000.0, 1100.0))
+    (Kp1, Kd1), (Kp2, Kd2) = tf.force_gains_for_bandwidth(fg, w1), tf.force_gains_for_bandwidth(fg, w2)
+    Kpi, Kdi = tf.impedance_gains(fg, float(rng.uniform(2e-3, 6e-3)), float(rng.uniform(1.5, 2.5)))
+    mixed = tf.FingerController(fg, np.array([Kp1[0], Kp2[1]]), np.array([Kd1[0], Kd2[1]]), Kpi, Kdi,
+                                pretension=float(rng.uniform(5.0, 30.0)))
+    _check_sp(student, mixed)
+    # the same gains at a soft and a stiff pretension, with the chapter's thresholds
     base = _controller(rng)
-    # the same gains at a soft and a stiff pretension, with a tolerance between their errors
-    soft, stiff = (tf.FingerController(base.finger, base.Kp, base.Kd, base.Kp_imp, base.Kd_imp, pretension=p)
-                   for p in (8.0, 55.0))
-    tol = 0.5 * (tf.slow_pole_error(soft) + tf.slow_pole_error(stiff))
-    _check_sp(student, soft, tol)
-    _check_sp(student, stiff, tol)
+    for p in (8.0, 55.0):
+        _check_sp(student, tf.FingerController(base.finger, base.Kp, base.Kd, base.Kp_imp, base.Kd_imp,
+                                               pretension=p))
 
 
 # ---------------------------------------------------------------------------------------------

@@ -3,7 +3,8 @@ MUTATES = "tendon_force_torque"
 import numpy as np
 
 
-def tendon_force_torque(theta, theta_dot, theta_des, f_des, pulley, Kp, Kd, viscous, coulomb):
-    theta, theta_dot, theta_des, r = (np.asarray(v, dtype=float) for v in (theta, theta_dot, theta_des, pulley))
+def tendon_force_torque(theta, theta_dot, theta_des, theta_dot_des, f_des, pulley, Kp, Kd, viscous, coulomb):
+    theta, theta_dot, theta_des, theta_dot_des, f_des, r = (np.asarray(v, dtype=float) for v in
+                                                            (theta, theta_dot, theta_des, theta_dot_des, f_des, pulley))
     b_hat = (viscous * theta_dot + coulomb * np.sign(theta_dot)) / r
-    return r * (Kp * (theta_des - theta) - Kd * theta_dot + b_hat)
+    return r * (Kp * (theta_des - theta) + Kd * (theta_dot_des - theta_dot) + b_hat)

@@ -1,0 +1,14 @@
+"""Mutant: the verdict is the slow-pole error alone (the lab's former definition)."""
+MUTATES = "singular_perturbation_holds"
+import numpy as np
+
+
+def singular_perturbation_holds(A_closed, fast_poles, M, Kp_imp, Kd_imp, D_q, spectral_radius,
+                                min_ratio=5.0, max_error=0.2):
+    poles = np.linalg.eigvals(np.asarray(A_closed, dtype=float))
+    slow = poles[np.argsort(np.abs(poles))][:2]
+    reduced = np.roots([M, Kd_imp + D_q, Kp_imp])
+    error = float(max(np.min(np.abs(slow - p)) / abs(p) for p in reduced))
+    ratio = float(np.min(np.abs(fast_poles)) / np.max(np.abs(reduced)))
+    holds = error <= max_error
+    return bool(holds), error, ratio
