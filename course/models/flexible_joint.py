@@ -721,6 +721,71 @@ class FlexibleJoint:
         return np.array(rows)
 
 
+    def stable_interval(self, K, parameter="k", bounds=None, rtol=1e-9):
+        """The interval of one plant parameter, around its value here, over which the gains ``K`` keep the loop stable.
+
+        Walks outward from the current value in doubling steps (the first step is ``rtol`` times the value)
+        until a value is unstable or ``bounds`` is reached, then bisects to the edge. The interval is the
+        connected stable set containing the current value, resolved to ``rtol`` times the value (an unstable
+        gap narrower than a step could be jumped over; the doubling starts tiny, so only far from the value).
+
+        Parameters
+        ----------
+        K : array_like, 4 gains
+            The controller, ``u = -K x``.
+        parameter : {"m", "b", "k", "d_q", "d_theta"}, optional
+            The parameter of the real plant that drifts.
+        bounds : (float, float), optional
+            Search no further than these values (default: 1e-3 and 1e3 times the current value).
+        rtol : float, optional
+            Resolution of the edges, relative to the current value.
+
+        Returns
+        -------
+        (float, float) or None
+            The edges (an edge equals a bound when the loop is still stable there), or None when the loop is
+            unstable at the current value itself.
+
+        Examples
+        --------
+        >>> joint = FlexibleJoint.table_12_1()
+        >>> K = joint.pole_placement_gains(100.0, 30.0, 0.7, 0.7)
+        >>> lo, hi = joint.stable_interval(K)
+        >>> bool(lo < joint.k < hi), bool(hi - lo < 1e-3 * joint.k)
+        (True, True)
+        """
+        if parameter not in TABLE_12_1:
+            raise ValueError(f"parameter must be one of {sorted(TABLE_12_1)}, got {parameter!r}")
+        K = _as_gain_row(K, 4)
+        value = float(getattr(self, parameter))
+        lo_bound, hi_bound = bounds if bounds is not None else (1e-3 * value, 1e3 * value)
+        if not lo_bound < value < hi_bound:
+            raise ValueError(f"bounds {bounds} must contain the current {parameter} = {value}")
+
+        def stable(v):
+            return bool(self.with_parameters(**{parameter: float(v)}).closed_loop_poles(K).real.max() < 0)
+
+        def bisect(good, bad):
+            while abs(bad - good) > rtol * value:
+                mid = 0.5 * (good + bad)
+                good, bad = (mid, bad) if stable(mid) else (good, mid)
+            return good
+
+        def edge(direction, limit):
+            last, step = value, rtol * value
+            while True:
+                v = value + direction * step
+                if direction * (v - limit) >= 0:
+                    return float(limit) if stable(limit) else bisect(last, limit)
+                if not stable(v):
+                    return bisect(last, v)
+                last, step = v, 2.0 * step
+
+        if not stable(value):
+            return None
+        return edge(-1.0, lo_bound), edge(+1.0, hi_bound)
+
+
 @dataclasses.dataclass(frozen=True)
 class MassSpringDamper:
     """Second-order mass-spring-damper ``m x'' = -d x' - k x + u``, state ``[x, x']``.

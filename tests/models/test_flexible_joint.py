@@ -220,3 +220,44 @@ def test_placement_design_is_stable_only_near_the_nominal_stiffness():
     assert list(worst < 0) == [False, False, True, False, False]
     K_lqr = NOMINAL.lqr_gains(TABLE_13_1_Q, TABLE_13_1_R)
     assert np.all(NOMINAL.root_locus(K_lqr, "k", np.linspace(*STIFFNESS_RANGE, 25)).real < 0)
+
+
+# --- stable stiffness window (issue 16 item 1) --------------------------------------------------
+
+def test_stable_interval_matches_a_dense_grid():
+    joint = FlexibleJoint.table_12_1()
+    K = joint.pole_placement_gains(100.0, 30.0, 0.7, 0.7)
+    lo, hi = joint.stable_interval(K, bounds=(0.05, 5.0))
+    grid = np.linspace(0.6048, 0.6052, 4001)
+    ok = np.array([joint.with_parameters(k=k).closed_loop_poles(K).real.max() < 0 for k in grid])
+    step = grid[1] - grid[0]
+    assert grid[ok].min() == pytest.approx(lo, abs=step) and grid[ok].max() == pytest.approx(hi, abs=step)
+    assert np.all(ok[(grid > lo + step) & (grid < hi - step)])          # one connected window
+
+
+def test_window_widens_as_the_targets_approach_the_open_loop_poles():
+    joint = FlexibleJoint.table_12_1()
+
+    def width(K):
+        lo, hi = joint.stable_interval(K, bounds=(0.05, 5.0))
+        return hi - lo
+    slow = width(joint.pole_placement_gains(30.0, 10.0, 0.7, 0.7))
+    nominal = width(joint.pole_placement_gains(100.0, 30.0, 0.7, 0.7))
+    faster = width(joint.pole_placement_gains(1000.0, 30.0, 0.7, 0.7))
+    assert slow < nominal < faster
+    assert slow / joint.k == pytest.approx(3.7e-6, rel=0.02) and nominal / joint.k == pytest.approx(1.35e-4, rel=0.02)
+    assert joint.stable_interval(joint.pole_placement_gains(1000.0, 30.0, 0.7, 0.7), bounds=(0.05, 5.0)) == \
+        pytest.approx((0.544, 0.607), abs=1e-3)
+    # keep the two fast open-loop poles, move only the rigid pair: stable over the whole search range
+    fast = np.sort(joint.open_loop_poles().real)[:2]
+    poles = np.concatenate([fast, -0.7 * 30.0 + np.array([1j, -1j]) * 30.0 * np.sqrt(1 - 0.7**2)])
+    K = np.ravel(ct.place(joint.A, joint.B, poles))
+    assert joint.stable_interval(K, bounds=(0.3, 1.5)) == (0.3, 1.5)
+
+
+def test_stable_interval_refuses_an_unstable_start():
+    joint = FlexibleJoint.table_12_1()
+    K = joint.pole_placement_gains(100.0, 30.0, 0.7, 0.7)
+    assert joint.with_parameters(k=0.600).stable_interval(K) is None
+    with pytest.raises(ValueError):
+        joint.stable_interval(K, bounds=(0.7, 0.8))
