@@ -402,3 +402,12 @@ def test_delay_limit_agrees_with_nonlinear_simulation(finger, omega, grows):
     dev = np.abs(out.x - ctrl.equilibrium()).max(axis=1)
     third = len(dev) // 3
     assert (dev[-third:].max() > dev[:third].max()) == grows
+
+
+def test_designed_link_damping_includes_the_joint_friction(finger):
+    # issue 16 item 8: impedance_gains sizes the gain for zeta; the reduced model adds D_q, so the link the
+    # chapter designs has zeta = 0.55 for the 4e-3 Nm/rad impedance, not 0.3
+    ctrl = _ctrl(finger, omega=1000.0, k_imp=4e-3)
+    p = tf.reduced_poles(ctrl)[0]
+    assert -p.real / abs(p) == pytest.approx(0.55, abs=1e-9)
+    assert ctrl.Kd_imp / (2 * np.sqrt(ctrl.Kp_imp * finger.link_inertia[0, 0])) == pytest.approx(0.3)
