@@ -36,8 +36,11 @@ Stability
 ---------
 * Singular perturbation: :func:`boundary_layer_poles` (force loop, link frozen),
   :func:`reduced_poles` (link loop with ideal tendon forces), :func:`time_scale_ratio`, and the
-  full linearised loop :func:`closed_loop_matrix` with :func:`slow_pole_error` and
-  :func:`singular_perturbation_holds`.
+  full linearised loop :func:`closed_loop_matrix` with :func:`slow_pole_error`, and the kit's one
+  definition of the test, :func:`singular_perturbation_test` (from arrays, as lab 5 part D writes it) and
+  :func:`singular_perturbation_holds` (from a controller): speed ratio >= :data:`SP_MIN_RATIO`, slow-pole
+  error <= :data:`SP_MAX_ERROR`, and a stable sampled loop with the control delay
+  (:func:`sampled_spectral_radius`).
 * Cascade: :func:`cascade_W`, :func:`schur_condition`, :func:`cascade_G`, :func:`cascade_system`,
   :func:`cascade_lyapunov`.
 
