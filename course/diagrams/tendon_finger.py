@@ -9,7 +9,7 @@ import matplotlib.patches as mpatches
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["tendon_routing", "two_time_scale_loops"]
+__all__ = ["tendon_routing", "force_loop", "virtual_impedance", "two_time_scale_loops"]
 
 
 def _box(ax, x, y, text, w=1.6, h=0.7, color="#e8f0fa", fontsize=9):
@@ -147,5 +147,106 @@ def two_time_scale_loops():
     ax.set_ylim(-0.5, 4.2)
     ax.axis("off")
     ax.set_title("The two loops of the tendon-finger controller")
+    fig.tight_layout()
+    return fig
+
+
+def _spring(ax, p0, p1, turns=6, amplitude=0.12, **style):
+    """A zig-zag spring between two points."""
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    d = p1 - p0
+    length = np.hypot(*d)
+    u, n = d / length, np.array([-d[1], d[0]]) / length
+    s = np.linspace(0.15, 0.85, 2 * turns + 1)
+    off = amplitude * np.array([0.0] + [(-1) ** i for i in range(2 * turns - 1)] + [0.0])
+    pts = [p0] + [p0 + si * d + oi * n for si, oi in zip(s, off)] + [p1]
+    pts = np.array(pts)
+    ax.plot(pts[:, 0], pts[:, 1], **({"color": "k", "lw": 1.2} | style))
+
+
+def force_loop():
+    """One tendon with the joint clamped: the motor winds an elastic tendon, the force loop sets its tension.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> force_loop().axes[0].get_title()
+    'The force loop: one motor, one elastic tendon, the joint clamped'
+    """
+    fig, ax = plt.subplots(figsize=(8, 2.8))
+    ax.add_patch(mpatches.Rectangle((0.0, 0.65), 0.9, 0.7, fc="#cfcfcf", ec="k"))
+    ax.text(0.45, 1.0, "motor\n$B$", ha="center", va="center", fontsize=8)
+    ax.add_patch(mpatches.Circle((1.4, 1.0), 0.45, fc="#f4e3c1", ec="k"))
+    ax.annotate("", xy=(1.65, 0.4), xytext=(1.15, 0.4),
+                arrowprops=dict(arrowstyle="->", connectionstyle="arc3,rad=0.4", lw=0.9))
+    ax.text(1.4, 0.15, r"$\theta$, $\tau_m$", ha="center", va="top", fontsize=9)
+    _spring(ax, (1.4, 1.45), (5.2, 1.45), turns=9, color="C0", lw=1.6)
+    ax.text(3.3, 1.7, r"tendon: $f_t = \phi(r\theta - Pq)$, stiffer as it stretches", ha="center", color="C0",
+            fontsize=9)
+    ax.add_patch(mpatches.Circle((5.7, 1.0), 0.45, fc="#f4e3c1", ec="k"))
+    ax.plot([5.2, 5.7], [1.45, 1.45], color="C0", lw=1.6)
+    for x in np.linspace(5.3, 6.1, 5):                       # the clamp
+        ax.plot([x, x + 0.15], [0.35, 0.2], "k-", lw=0.8)
+    ax.plot([5.25, 6.25], [0.35, 0.35], "k-", lw=1.2)
+    ax.plot([5.7, 5.7], [0.35, 0.55], "k-", lw=2)
+    ax.text(6.35, 0.55, "joint clamped ($q$ = const)", fontsize=8, va="center")
+    _box(ax, 3.5, 0.45, r"force law: $f_{des}$ fed forward + PD on $\theta_{des} - \theta$", w=3.1, h=0.45,
+         fontsize=8, color="#fde9d9")
+    ax.set_xlim(-0.1, 8.0)
+    ax.set_ylim(-0.05, 2.0)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    ax.set_title("The force loop: one motor, one elastic tendon, the joint clamped")
+    fig.tight_layout()
+    return fig
+
+
+def virtual_impedance(q_des_deg=35.0, q_deg=15.0):
+    """What the impedance law makes the joint feel: a virtual spring and damper pulling the link towards its target.
+
+    Parameters
+    ----------
+    q_des_deg, q_deg : float, optional
+        Target and actual joint angles drawn, degrees.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> virtual_impedance().axes[0].get_title()
+    'Impedance: a virtual spring and damper towards the target'
+    """
+    fig, ax = plt.subplots(figsize=(6.5, 3.4))
+    c = np.array([0.0, 0.0])
+    L = 3.0
+    q, qd = np.deg2rad(q_deg), np.deg2rad(q_des_deg)
+    tip = c + L * np.array([np.cos(q), np.sin(q)])
+    target = c + L * np.array([np.cos(qd), np.sin(qd)])
+    ax.plot([c[0], target[0]], [c[1], target[1]], "--", color="0.5", lw=1.0)
+    ax.text(*(target + [0.05, 0.1]), r"target $q_{des}$", color="0.4", fontsize=9)
+    ax.plot([c[0], tip[0]], [c[1], tip[1]], color="0.25", lw=7, solid_capstyle="round")
+    ax.add_patch(mpatches.Circle(c, 0.25, fc="#f4e3c1", ec="k"))
+    ax.text(*(tip + [0.1, -0.35]), "link $M$", fontsize=9)
+    a, b = c + 2.0 * np.array([np.cos(q), np.sin(q)]), c + 2.0 * np.array([np.cos(qd), np.sin(qd)])
+    _spring(ax, a, b, turns=4, amplitude=0.08, color="C3", lw=1.4)
+    ax.text(*(0.5 * (a + b) + [0.15, -0.05]), r"$K_{p,imp}$", color="C3", fontsize=10)
+    a2, b2 = c + 2.7 * np.array([np.cos(q), np.sin(q)]), c + 2.7 * np.array([np.cos(qd), np.sin(qd)])
+    ax.plot([a2[0], b2[0]], [a2[1], b2[1]], color="C2", lw=4, alpha=0.6)
+    ax.text(*(0.5 * (a2 + b2) + [0.15, 0.0]), r"$K_{d,imp}$ (damper)", color="C2", fontsize=10)
+    ax.plot([0, 1.2], [0, 0], "k--", lw=0.7)
+    ax.add_patch(mpatches.Arc(c, 1.6, 1.6, theta1=0, theta2=q_deg, lw=1.0))
+    ax.text(0.95, 0.1, "$q$", fontsize=10)
+    ax.text(-0.3, -0.9, r"$\tau_{des} = K_{p,imp}(q_{des} - q) - K_{d,imp}\dot q$: the tendons must deliver it",
+            fontsize=9)
+    ax.set_xlim(-0.6, 4.2)
+    ax.set_ylim(-1.1, 2.6)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    ax.set_title("Impedance: a virtual spring and damper towards the target")
     fig.tight_layout()
     return fig
