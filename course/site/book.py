@@ -120,7 +120,9 @@ def write_sources(src_dir, chapters, labs):
 
 def _run_sphinx(src, out, doctrees, jobs):
     from sphinx.application import Sphinx
+    from sphinx.util.console import nocolor
 
+    nocolor()  # the warnings go into an error message, not to a terminal
     status, warnings = io.StringIO(), io.StringIO()
     app = Sphinx(str(src), str(src), str(out), str(doctrees), "html", status=status, warning=warnings,
                  freshenv=False, parallel=max(1, jobs), keep_going=True)

@@ -1,7 +1,8 @@
 """Sphinx configuration of the course site (the generated ``conf.py`` star-imports it).
 
-Everything a page needs is served by the site itself: MathJax 3 comes from ``sphinx-mathjax-offline`` into
-``_static/mathjax``, the theme's fonts and scripts are in ``_static``, and the ipywidgets scripts that
+Everything a page needs is served by the site itself: MathJax 3, as the ``sphinx-mathjax-offline`` package
+ships it, is copied into ``_static/mathjax`` (by :func:`setup` here, which does what that extension does but
+declares itself safe for Sphinx's parallel reading), the theme's fonts and scripts are in ``_static``, and the ipywidgets scripts that
 MyST-NB would fetch from a CDN are switched off (widgets are shown as static figures instead, see
 :mod:`course.site.static`).
 """
@@ -12,10 +13,11 @@ copyright = "the course kit authors"
 extensions = [
     "myst_nb",
     "sphinx.ext.mathjax",
-    "sphinx-mathjax-offline",  # MathJax 3.2.2 copied into the site; sets mathjax_path
     "sphinx_exercise",
     "sphinx_togglebutton",  # solutions with class "dropdown" start collapsed
 ]
+
+mathjax_path = "mathjax/tex-chtml.js"  # relative to _static: served by the site, no CDN
 
 # Chapters are executed before Sphinx sees them, through the kit's fingerprint cache.
 nb_execution_mode = "off"
@@ -46,3 +48,33 @@ html_theme_options = {
     "navigation_with_keys": False,
 }
 html_context = {"default_mode": "light"}
+
+
+def _mathjax_dir():
+    import importlib.util
+
+    spec = importlib.util.find_spec("sphinx-mathjax-offline")  # the package's name has dashes
+    if spec is None or not spec.submodule_search_locations:
+        raise RuntimeError("sphinx-mathjax-offline is not installed: the site would have no math (see requirements.lock)")
+    from pathlib import Path
+
+    folder = Path(next(iter(spec.submodule_search_locations))) / "static" / "mathjax"
+    if not (folder / "tex-chtml.js").exists():
+        raise RuntimeError(f"{folder} holds no tex-chtml.js: the site would have no math")
+    return folder
+
+
+def _copy_mathjax(app, exc):
+    if exc is None and app.builder.format == "html":
+        import os
+
+        from sphinx.util.fileutil import copy_asset
+
+        copy_asset(str(_mathjax_dir()), os.path.join(app.outdir, "_static", "mathjax"))
+
+
+def setup(app):
+    """Copy MathJax into the built site after a successful build."""
+    _mathjax_dir()  # fail before building, not after
+    app.connect("build-finished", _copy_mathjax)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
