@@ -121,12 +121,15 @@ def write_sources(src_dir, chapters, labs):
 def _run_sphinx(src, out, doctrees, jobs):
     from sphinx.application import Sphinx
     from sphinx.util.console import nocolor
+    from sphinx.util.docutils import docutils_namespace, patch_docutils
 
     nocolor()  # the warnings go into an error message, not to a terminal
     status, warnings = io.StringIO(), io.StringIO()
-    app = Sphinx(str(src), str(src), str(out), str(doctrees), "html", status=status, warning=warnings,
-                 freshenv=False, parallel=max(1, jobs), keep_going=True)
-    app.build()
+    # A fresh docutils registry per build, as sphinx-build has: a second build in one process stays clean.
+    with patch_docutils(src), docutils_namespace():
+        app = Sphinx(str(src), str(src), str(out), str(doctrees), "html", status=status, warning=warnings,
+                     freshenv=False, parallel=max(1, jobs), keep_going=True)
+        app.build()
     text = warnings.getvalue().strip()
     if app.statuscode or text:
         raise SiteBuildError("Sphinx could not build the site cleanly:\n" + (text or status.getvalue()[-3000:]))

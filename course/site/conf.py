@@ -36,6 +36,7 @@ html_title = project
 html_copy_source = True  # the theme's download button offers _sources/<chapter>.ipynb
 html_sourcelink_suffix = ""
 html_last_updated_fmt = None
+html_favicon = str(__import__("pathlib").Path(__file__).with_name("static") / "favicon.svg")
 html_static_path = []
 html_css_files = []
 html_theme_options = {

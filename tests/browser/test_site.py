@@ -45,7 +45,7 @@ SHOTS = REPO / "build" / "artifacts" / "site"
 PHRASE = "phase margin"
 # Everything but the loopback fails: names resolve to nothing and any other address goes to a closed port.
 OFFLINE_FLAGS = ("--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
-                 "--proxy-server=http://127.0.0.1:9", "--proxy-bypass-list=<-loopback>")
+                 "--proxy-server=http://127.0.0.1:9", "--proxy-bypass-list=127.0.0.1")
 
 
 def _require_browser():
@@ -99,6 +99,8 @@ def browser(tmp_path_factory):
     driver.set_page_load_timeout(60)
     driver.set_script_timeout(30)
     service = psutil.Process(driver.service.process.pid)
+    driver.get("about:blank")
+    driver.get_log("performance")  # the browser's own start-up pages
     yield driver
     procs = [service] + service.children(recursive=True)
     driver.quit()
@@ -156,8 +158,14 @@ return Array.from(document.querySelectorAll('main img'))
 
 
 def check_page(driver, server, url, expect_math):
-    """Open ``url``; return its rendered-math count after checking math, images, '$' and the network."""
-    driver.get(url)
+    """Open ``url`` (``None``: the page already open) and check its math, images, '$' and requests.
+
+    Returns the number of rendered formulas.
+    """
+    if url is not None:
+        network_problems(driver, server)  # what came before (another page, the browser's start) is not this page's
+        driver.get(url)
+    url = driver.current_url
     state = wait_for(lambda: driver.execute_async_script(_MATH_DONE_JS) in ("done", "none") and
                      driver.execute_async_script(_MATH_DONE_JS), 60, f"MathJax to finish on {url}")
     rendered = driver.execute_script("return document.querySelectorAll('main mjx-container').length")
@@ -211,8 +219,8 @@ def test_table_of_contents_reaches_every_chapter_offline(browser, kit_site):
         browser.find_element("link text", title).click()
         wait_for(lambda: browser.current_url.split("#")[0].endswith(f"chapters/{path.stem}.html"), 30,
                  f"the page of {path.name}")
-        check_page(browser, kit_site, browser.current_url, expect_math=_has_math(path))
-        heading = browser.find_element("css selector", "main h1").text.replace("#", "").strip()
+        check_page(browser, kit_site, None, expect_math=_has_math(path))
+        heading = browser.find_element("css selector", "main article h1").text.replace("#", "").strip()
         assert heading == title
         assert browser.find_elements("css selector", ".dropdown-download-buttons a[href$='.ipynb']"), \
             f"{path.name}: no download button for the notebook"
@@ -226,6 +234,9 @@ def test_search_for_phase_margin_finds_its_chapter(browser, kit_site):
                 if any(PHRASE in c.source.lower() for c in nbformat.read(p, as_version=4).cells)}
     assert expected, f"no chapter's sources contain {PHRASE!r}: nothing to search for"
     browser.get(kit_site.url + "index.html")
+    network_problems(browser, kit_site)
+    button = [e for e in browser.find_elements("css selector", "button.search-button-field") if e.is_displayed()][0]
+    button.click()  # the theme's search button opens a dialog with the search box
     box = wait_for(lambda: [e for e in browser.find_elements("css selector", "input[name='q']") if e.is_displayed()],
                    20, "a visible search box")[0]
     box.send_keys(PHRASE + "\n")
@@ -235,7 +246,7 @@ def test_search_for_phase_margin_finds_its_chapter(browser, kit_site):
     found = {Path(urllib.parse.urlparse(h).path).stem for h in hits}
     _shot(browser, "search.png")
     assert expected <= found, f"searching {PHRASE!r} did not list {sorted(expected - found)}; got {sorted(found)}"
-    assert network_problems(browser, kit_site) == []
+    check_page(browser, kit_site, None, expect_math=False)
 
 
 def _reveal_first_answer(driver):
@@ -272,5 +283,5 @@ def test_fixture_book_answer_figure_and_slider(browser, fixture_site):
     _shot(browser, "fixture-chapter.png")
     labs = toc_links(browser)["Labs"]
     check_page(browser, fixture_site, labs, expect_math=True)
-    headings = [h.text.replace("#", "").strip() for h in browser.find_elements("css selector", "main h2")]
+    headings = [h.text.replace("#", "").strip() for h in browser.find_elements("css selector", "main article h2")]
     assert headings == ["Lab 2 — Sums", "Lab 10 — Observers"]
