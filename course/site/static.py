@@ -135,8 +135,9 @@ def _exercise_source(source, label):
     return f"{_FENCE}{{exercise}} {title}".rstrip() + f"\n:label: {label}\n\n{body}\n{_FENCE}"
 
 
-def _mark(text):
-    return nbformat.v4.new_markdown_cell(text)
+def _mark(text, cell_id):
+    # A fixed id: the prepared chapter is byte-identical from one build to the next, so Sphinx skips it.
+    return nbformat.v4.new_markdown_cell(text, id=cell_id)
 
 
 def static_notebook(nb, name, number=None):
@@ -191,12 +192,12 @@ def static_notebook(nb, name, number=None):
                 raise SiteSourceError(f"{name}: cell {index} is tagged 'worked-answer' but follows no cell tagged "
                                       "'exercise' (a worked answer comes right after its exercise)")
             if not in_answer:
-                cells.append(_mark(f"```{{solution-start}} {exercise}\n:class: dropdown\n```"))
+                cells.append(_mark(f"```{{solution-start}} {exercise}\n:class: dropdown\n```", f"{exercise}-start"))
                 in_answer = True
             cells.append(cell)
             continue
         if in_answer:
-            cells.append(_mark("```{solution-end}\n```"))
+            cells.append(_mark("```{solution-end}\n```", f"{exercise}-end"))
             in_answer = False
         exercise = None
         if "exercise" in tags:
@@ -208,7 +209,7 @@ def static_notebook(nb, name, number=None):
             cell.source = _exercise_source(cell.source, exercise)
         cells.append(cell)
     if in_answer:
-        cells.append(_mark("```{solution-end}\n```"))
+        cells.append(_mark("```{solution-end}\n```", f"{exercise}-end"))
     src.cells = cells
     src.metadata.pop("widgets", None)  # nothing on the page runs widgets; their state would only weigh
     return src
