@@ -24,7 +24,8 @@ import course.models
 import sim
 
 #: Top-level ``course`` modules held to the rule (``course.commands`` and the CLI are not library API).
-COURSE_TOP_LEVEL = ["seeding", "site", "sample_class", "errata", "labtools", "notebook_authoring"]
+COURSE_TOP_LEVEL = ["seeding", "site", "site.execute", "site.sources", "site.static", "site.book", "site.serve",
+                    "sample_class", "errata", "labtools", "notebook_authoring"]
 
 
 @functools.lru_cache(maxsize=None)

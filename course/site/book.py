@@ -32,7 +32,13 @@ Every page works offline: math, figures and search are served by the site itself
 
 
 class SiteBuildError(RuntimeError):
-    """Sphinx failed, or warned about something that would make a page wrong (e.g. a broken reference)."""
+    """Sphinx failed, or warned about something that would make a page wrong (e.g. a broken reference).
+
+    Examples
+    --------
+    >>> issubclass(SiteBuildError, RuntimeError)
+    True
+    """
 
 
 def _write_if_changed(path, data):

@@ -30,7 +30,13 @@ _FENCE = "::::::"  # longer than any colon fence a chapter writes inside an exer
 
 
 class SiteSourceError(ValueError):
-    """A chapter cannot be turned into a page as it stands (e.g. a worked answer with no exercise)."""
+    """A chapter cannot be turned into a page as it stands (e.g. a worked answer with no exercise).
+
+    Examples
+    --------
+    >>> issubclass(SiteSourceError, ValueError)
+    True
+    """
 
 
 def _widget_state(nb):
