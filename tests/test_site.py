@@ -55,7 +55,7 @@ def test_math_figures_and_cross_references(book):
     assert re.search(r"class=\"math notranslate nohighlight\">\\\(G H\\\)", main)  # inline, for MathJax
     assert "\\frac{C}{R}" in main and "\\[" in main  # display math
     figure = re.search(rf"<figure[^>]*id=\"{FIGURE_NAME}\".*?</figure>", main, re.S)
-    assert figure and "Figure 1" in figure.group(0) and "A line of slope" in figure.group(0)
+    assert figure and "Figure 1.1" in figure.group(0) and "A line of slope" in figure.group(0)
     assert re.search(r"<img[^>]*src=\"\.\./_images/[^\"]+\.png\"", figure.group(0))
     assert f'href="#{FIGURE_NAME}"' in main  # the reference in the text points at the figure
 
@@ -65,6 +65,7 @@ def test_exercise_and_collapsed_solution(book):
     exercise = re.search(r"<div class=\"exercise admonition\"[^>]*id=\"ex-01-first-1\"", main)
     assert exercise, "the exercise block is missing"
     solution = main[main.index('class="solution dropdown admonition"'):]
+    assert "Exercise 1.1" in main[main.index("ex-01-first-1"):][:600]  # numbered within its chapter
     assert "Solution to" in solution[:800] and 'href="#ex-01-first-1"' in solution[:800]
     # both worked-answer cells are inside the solution, before the next section
     inside = solution[:solution.index('id="after-the-exercise"')]

@@ -74,8 +74,27 @@ def _copy_mathjax(app, exc):
         copy_asset(str(_mathjax_dir()), os.path.join(app.outdir, "_static", "mathjax"))
 
 
+def _number_by_chapter(app, env):
+    """Number figures and exercises within their chapter: Figure 6.2 is chapter 6's second figure.
+
+    Sphinx numbers them through the whole book (its per-section numbering would also renumber the chapters,
+    which already carry their numbers); this runs after it and keeps its order within each chapter.
+    """
+    import re
+
+    for docname, types in env.toc_fignumbers.items():
+        match = re.match(r"chapters/(\d+)", docname)
+        if not match:
+            continue
+        for ids in types.values():
+            for k, fig_id in enumerate(sorted(ids, key=ids.get), start=1):
+                ids[fig_id] = (int(match.group(1)), k)
+    return []
+
+
 def setup(app):
-    """Copy MathJax into the built site after a successful build."""
+    """Copy MathJax into the built site after a successful build; number figures by chapter."""
     _mathjax_dir()  # fail before building, not after
     app.connect("build-finished", _copy_mathjax)
+    app.connect("env-get-updated", _number_by_chapter, priority=900)  # after Sphinx's own numbering
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -277,7 +277,7 @@ def test_fixture_book_answer_figure_and_slider(browser, fixture_site):
     solution = _reveal_first_answer(browser)
     assert ANSWER_VALUE in solution.text, solution.text
     figure = browser.find_element("css selector", "figure#fig-01-line, #fig-01-line")
-    assert "Figure 1" in figure.text and "A line of slope" in figure.text
+    assert "Figure 1.1" in figure.text and "A line of slope" in figure.text
     note = browser.find_element("css selector", ".static-widget-note")
     assert "K [1/s] = 2" in note.text and "JupyterLab" in note.text
     _shot(browser, "fixture-chapter.png")
