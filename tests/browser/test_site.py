@@ -174,7 +174,8 @@ def check_page(driver, server, url, expect_math):
     assert not driver.execute_script("return document.querySelectorAll('mjx-merror').length"), \
         f"{url}: MathJax reported a TeX error"
     prose = driver.execute_script(_PROSE_TEXT_JS)
-    dollars = [m.group(0) for m in re.finditer(r".{0,40}\$.{0,40}", prose)]
+    # a `$` MyST did not read as math, or a \( \[ delimiter MathJax did not typeset
+    dollars = [m.group(0) for m in re.finditer(r".{0,40}(?:\$|\\\(|\\\[).{0,40}", prose)]
     assert not dollars, f"{url}: unrendered math: {dollars[:3]}"
     broken = driver.execute_script(_BROKEN_IMAGES_JS)
     assert not broken, f"{url}: images that did not load: {broken}"
