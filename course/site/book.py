@@ -26,7 +26,7 @@ Every page works offline: math, figures and search are served by the site itself
 
 * The **download button** at the top of a chapter gives its notebook; open it in JupyterLab next to the kit
   to run the code and move the sliders (on these pages a slider's figure is shown at its default values).
-* **Exercises** close most sections; their worked answers are folded away: click one to open it.
+* **Exercises** come with worked answers, folded away until you click one open.
 * The **Labs** page lists each lab with what it asks for and a link to its notebook.
 """
 

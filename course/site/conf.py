@@ -36,8 +36,9 @@ html_title = project
 html_copy_source = True  # the theme's download button offers _sources/<chapter>.ipynb
 html_sourcelink_suffix = ""
 html_last_updated_fmt = None
-html_favicon = str(__import__("pathlib").Path(__file__).with_name("static") / "favicon.svg")
-html_static_path = []
+_STATIC = str(__import__("pathlib").Path(__file__).with_name("static"))  # favicon, search_math.js
+html_favicon = _STATIC + "/favicon.svg"
+html_static_path = [_STATIC]
 html_css_files = []
 html_theme_options = {
     "use_download_button": True,
@@ -92,9 +93,17 @@ def _number_by_chapter(app, env):
     return []
 
 
+def _search_page_math(app, pagename, templatename, context, doctree):
+    """The search page has no math of its own, but its result summaries quote the chapters' formulas."""
+    if pagename == "search":
+        app.add_js_file(app.config.mathjax_path, loading_method="defer")
+        app.add_js_file("search_math.js", loading_method="defer")
+
+
 def setup(app):
     """Copy MathJax into the built site after a successful build; number figures by chapter."""
     _mathjax_dir()  # fail before building, not after
     app.connect("build-finished", _copy_mathjax)
     app.connect("env-get-updated", _number_by_chapter, priority=900)  # after Sphinx's own numbering
+    app.connect("html-page-context", _search_page_math)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
