@@ -116,9 +116,11 @@ def _static_outputs(outputs, state):
         kept.extend(_static_outputs([nbformat.from_dict(o) for o in captured], state))
         if controls:
             values = ", ".join(f"{html.escape(str(d))} = {html.escape(_format_value(v))}" for d, v in controls)
-            what = "the figure above is drawn at the controls' default values" if captured else "controls"
+            what = ("the figure above is drawn at the default values" if captured
+                    else "an interactive widget, shown here at its default values")
+            works = "The slider works" if len(controls) == 1 else "The sliders work"
             note = (f"<p class=\"static-widget-note\"><strong>Static page:</strong> {what} ({values}). "
-                    "The sliders work when you open this chapter in JupyterLab.</p>")
+                    f"{works} when you open this chapter in JupyterLab.</p>")
         else:
             note = ("<p class=\"static-widget-note\"><strong>Static page:</strong> an interactive widget; "
                     "it works when you open this chapter in JupyterLab.</p>")
