@@ -1,10 +1,13 @@
 """Batch grading: ``course grade LAB SUBMISSIONS --out DIR``.
 
-Every submission becomes ``DIR/results/<id>.json`` (written once, by atomic rename); the other
-outputs -- ``DIR/grades.csv``, ``DIR/feedback/<id>.html`` and nbgrader's ``DIR/gradebook.db`` --
-are derived from the result files, so a run killed at any moment and started again grades only
-what has no result yet and then brings the derived files up to date. Student ids are data: they
-name files and database rows, and are never passed to a shell.
+Every submission becomes ``DIR/results/<id>.json`` (by atomic rename), stamped with what was
+graded (the submission's hash and timestamp, the checks' version: :mod:`autograder.resume`); the
+other outputs -- ``DIR/grades.csv``, ``DIR/feedback/<id>.html`` and an nbgrader gradebook -- are
+derived from the result files, so a run killed at any moment and started again grades only what
+is new or changed and then brings the derived files up to date. When the submissions are an
+nbgrader course's ``submitted/`` folder, the course's ``gradebook.db``, ``autograded/`` and
+``feedback/`` are written as nbgrader would (:mod:`autograder.gradebook`, :mod:`autograder.outputs`).
+Student ids are data: they name files and database rows, and are never passed to a shell.
 """
 from __future__ import annotations
 
@@ -24,17 +27,31 @@ from pathlib import Path
 __all__ = ["list_submissions", "grade_batch", "write_atomic", "render_feedback", "write_grades_csv",
            "sync_gradebook", "load_results", "CSV_COLUMNS"]
 
-CSV_COLUMNS = ["student_id", "lab", "score", "max_score", "status", "message", "sandbox", "seconds", "notebook",
-               "graded_at"]
+CSV_COLUMNS = ["student_id", "lab", "score", "max_score", "manual_max_score", "status", "message", "sandbox",
+               "seconds", "notebook", "timestamp", "graded_at"]
 _TMP_PREFIX = ".~tmp-"
 _MAX_READ = 64 << 20
 
 
+def _umask():
+    mask = os.umask(0o077)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _umask()
+
+
 def write_atomic(path, data):
-    """Write bytes to ``path`` through a temporary file in the same folder and ``os.replace``."""
+    """Write bytes to ``path`` through a temporary file in the same folder and ``os.replace``.
+
+    The file gets the permissions of a file created normally (``0o666`` less the umask), not the
+    private ``0o600`` of a temporary file, so the instructor's group can read grades and feedback.
+    """
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=_TMP_PREFIX, dir=path.parent)
     try:
+        os.fchmod(fd, 0o666 & ~_UMASK)
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
@@ -113,11 +130,11 @@ def load_results(out, lab=None):
 
 
 # --------------------------------------------------------------------------------------------
-# derived outputs
+# derived outputs (the gradebook: autograder/gradebook.py; nbgrader's folders: autograder/outputs.py)
 # --------------------------------------------------------------------------------------------
 
-def render_feedback(result):
-    """Return the HTML feedback page of one result (every text escaped; no solution code, no hidden values).
+def render_feedback(result, submitted=None):
+    """Return the HTML feedback page of one result (see :func:`autograder.outputs.render_feedback`).
 
     Examples
     --------
@@ -126,29 +143,9 @@ def render_feedback(result):
     >>> "<b>x</b>" in page
     False
     """
-    e = lambda v: html.escape(str(v), quote=True)  # noqa: E731
-    rows = []
-    for c in result.get("checks", []):
-        ok = c.get("passed")
-        rows.append(
-            f"<tr class=\"{'pass' if ok else 'fail'}\"><td>{e(c.get('name'))}{' (hidden)' if c.get('hidden') else ''}</td>"
-            f"<td>{e(', '.join(c.get('functions', [])))}</td><td>{e(format(c.get('points', 0), 'g'))}/"
-            f"{e(format(c.get('max_points', 0), 'g'))}</td><td>{'passed' if ok else e(c.get('status'))}</td>"
-            f"<td>{e(c.get('message', ''))}</td></tr>")
-    cells = "".join(f"<li>cell {e(x.get('cell'))}: {e(x.get('error'))}</li>" for x in result.get("cell_errors", []))
-    return (
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-        f"<title>Feedback: {e(result.get('lab'))} for {e(result.get('student_id'))}</title>"
-        "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}td,th{border:1px solid #ccc;"
-        "padding:.3em;vertical-align:top}table{border-collapse:collapse}.pass td{background:#eef8ee}"
-        ".fail td{background:#fbeeee}</style></head><body>\n"
-        f"<h1>{e(result.get('lab'))}: {e(format(result.get('score', 0), 'g'))} / "
-        f"{e(format(result.get('max_score', 0), 'g'))} points</h1>\n"
-        f"<p>Student: {e(result.get('student_id'))}. Status: {e(result.get('status'))}. {e(result.get('message'))}</p>\n"
-        "<table><tr><th>check</th><th>function</th><th>points</th><th>result</th><th>message</th></tr>\n"
-        + "\n".join(rows) + "\n</table>\n"
-        + (f"<h2>Cells that raised errors</h2><ul>{cells}</ul>\n" if cells else "")
-        + "</body></html>\n")
+    from autograder import outputs
+
+    return outputs.render_feedback(result, submitted)
 
 
 def write_grades_csv(out, results):
@@ -162,118 +159,8 @@ def write_grades_csv(out, results):
     write_atomic(Path(out) / "grades.csv", buf.getvalue().encode("utf-8", "surrogateescape"))
 
 
-def _grade_cells(root, lab, module):
-    """``(notebook name, [(grade_id, points, functions)])`` from the instructor notebook's test cells."""
-    from autograder import course_check, framework, runner
-
-    sol = Path(root) / "solutions" / lab
-    paths = sorted(sol.glob("*.ipynb")) if sol.is_dir() else []
-    preferred = [p for p in paths if p.stem == lab] or paths
-    if preferred:
-        nb = runner.read_notebook(preferred[0])
-        cells = course_check._test_cell_functions(nb)
-        if cells:
-            return preferred[0].stem, cells
-    names = sorted({n for f in framework.checks_of(module) for n in f.__check__.functions})
-    return lab, [("autograder", runner.max_score(module), names)]
-
-
-def _cell_scores(result, cells):
-    scores = {}
-    for grade_id, _points, names in cells:
-        scores[grade_id] = sum(c.get("points", 0.0) for c in result.get("checks", [])
-                               if set(c.get("functions", [])) & set(names))
-    return scores
-
-
-def _use_inprocess_alembic_head():
-    """Let nbgrader read its schema version in this process instead of running the ``alembic`` script.
-
-    nbgrader asks a subprocess (``alembic heads``) for the version it stamps into a new gradebook;
-    that costs a Python start-up. The same answer comes from alembic's API in milliseconds; if that
-    fails for any reason nbgrader's own function is used.
-    """
-    import nbgrader
-    import nbgrader.api as api
-
-    if getattr(api.get_alembic_version, "_inprocess", False):
-        return
-    original = api.get_alembic_version
-
-    def head():
-        try:
-            from alembic.config import Config
-            from alembic.script import ScriptDirectory
-
-            cfg = Config()
-            cfg.set_main_option("script_location", os.path.join(os.path.dirname(nbgrader.__file__), "alembic"))
-            return ScriptDirectory.from_config(cfg).get_current_head()
-        except Exception:
-            return original()
-
-    head._inprocess = True
-    api.get_alembic_version = head
-
-
-class GradebookWriter:
-    """Writes scores into nbgrader's ``out/gradebook.db`` through nbgrader's API, from one thread.
-
-    Opening a gradebook is slow (nbgrader checks the schema), so one writer stays open for a
-    whole run; :meth:`write` is idempotent (it sets each grade cell's score).
-    """
-
-    def __init__(self, out, lab, cells_spec):
-        from nbgrader.api import Gradebook, MissingEntry
-
-        # nbgrader runs the `alembic` script of its own environment when it creates a database
-        bindir = str(Path(sys.executable).parent)
-        if bindir not in os.environ.get("PATH", "").split(os.pathsep):
-            os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
-        _use_inprocess_alembic_head()
-        self.lab, (self.nb_name, self.cells) = lab, cells_spec
-        self._missing = MissingEntry
-        with self._quiet():
-            self.gb = Gradebook(f"sqlite:///{Path(out).resolve() / 'gradebook.db'}")
-            self.gb.update_or_create_assignment(lab)
-            self.gb.update_or_create_notebook(self.nb_name, lab)
-            for grade_id, points, _names in self.cells:
-                self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
-                                                    cell_type="code")
-            self.gb.db.commit()
-
-    @staticmethod
-    @contextlib.contextmanager
-    def _quiet():
-        import warnings
-
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")  # nbgrader's SQLAlchemy use warns about its own sessions
-            yield
-
-    def write(self, results):
-        """Record every result in ``results`` (a list of result records) and commit."""
-        gb, lab = self.gb, self.lab
-        with self._quiet():
-            for rec in results:
-                sid = rec["student_id"]
-                gb.update_or_create_student(sid)
-                try:
-                    gb.find_submission(lab, sid)
-                except self._missing:
-                    gb.add_submission(lab, sid)
-                scores = _cell_scores(rec, self.cells)
-                for grade_id, _points, _names in self.cells:
-                    grade = gb.find_grade(grade_id, self.nb_name, lab, sid)
-                    grade.auto_score = float(scores.get(grade_id, 0.0))
-                    grade.needs_manual_grade = False
-            gb.db.commit()
-
-    def close(self):
-        self.gb.close()
-
-
 def sync_gradebook(out, lab, results, cells_spec, only=None):
-    """Record scores in nbgrader's ``out/gradebook.db`` (idempotent).
+    """Record scores in nbgrader's ``out/gradebook.db`` (see :func:`autograder.gradebook.sync_gradebook`).
 
     Parameters
     ----------
@@ -281,61 +168,14 @@ def sync_gradebook(out, lab, results, cells_spec, only=None):
     lab : str
     results : dict
         ``{student_id: result}``.
-    cells_spec : (str, list)
-        Notebook name and its grade cells (see :func:`_grade_cells`).
+    cells_spec : tuple
+        :func:`autograder.gradebook.lab_cells`.
     only : iterable of str, optional
         Limit to these student ids.
     """
-    writer = GradebookWriter(out, lab, cells_spec)
-    try:
-        writer.write([results[sid] for sid in sorted(only if only is not None else results)])
-    finally:
-        writer.close()
+    from autograder import gradebook
 
-
-class _GradebookThread(threading.Thread):
-    """Keeps the gradebook up to date while grading runs: resumed results first, then each new one."""
-
-    def __init__(self, out, lab, cells_spec, resumed):
-        super().__init__(daemon=True)
-        import queue
-
-        self.args_ = (out, lab, cells_spec)
-        self.queue = queue.Queue()
-        self.resumed = resumed
-        self.error = None
-
-    def run(self):
-        import queue
-
-        try:
-            writer = GradebookWriter(*self.args_)
-        except Exception as exc:  # reported by finish(); the result files stay the source of truth
-            self.error = exc
-            return
-        try:
-            if self.resumed:
-                writer.write(self.resumed)
-            done = False
-            while not done:
-                batch = [self.queue.get()]
-                while True:
-                    try:
-                        batch.append(self.queue.get_nowait())
-                    except queue.Empty:
-                        break
-                done = batch[-1] is None
-                writer.write([r for r in batch if r is not None])
-        except Exception as exc:
-            self.error = exc
-        finally:
-            writer.close()
-
-    def finish(self):
-        self.queue.put(None)
-        self.join()
-        if self.error is not None:
-            raise self.error
+    gradebook.sync_gradebook(Path(out) / "gradebook.db", lab, results, cells_spec, only)
 
 
 # --------------------------------------------------------------------------------------------
@@ -352,14 +192,27 @@ def _progress(total, initial, enabled):
         return None
 
 
+def _nbgrader_course(submissions):
+    """The nbgrader course folder when ``submissions`` is its ``submitted/`` folder, else ``None``."""
+    parent = submissions.parent
+    if submissions.name == "submitted" and ((parent / "nbgrader_config.py").is_file()
+                                           or (parent / "gradebook.db").is_file()):
+        return parent
+    return None
+
+
 def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, limits=None, use_bwrap=None,
-                progress=True, log=print):
+                progress=True, log=print, force=False, students=(), course=None):
     """Grade every submission of ``lab`` in ``submissions`` into ``out`` (resumable).
+
+    A submission is graded again when its content, its timestamp or the lab's checks changed since
+    its result was written (see :mod:`autograder.resume`); ``force`` and ``students`` regrade on demand.
 
     Parameters
     ----------
     lab : str
     submissions : Path
+        nbgrader's ``submitted/`` folder or a flat folder of ``<student>.ipynb``.
     out : Path
     root : Path, optional
         Course folder (checks, solutions, labs).
@@ -372,41 +225,79 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
     progress : bool, optional
         Show a tqdm progress bar on stderr.
     log : callable, optional
+    force : bool, optional
+        Regrade every submission.
+    students : iterable of str, optional
+        Regrade these students' submissions.
+    course : Path or None, optional
+        nbgrader course folder: its ``gradebook.db`` gets the scores and its ``autograded/`` and
+        ``feedback/`` folders the notebooks and pages. Default: the parent of ``submissions`` when
+        that is a course's ``submitted/`` folder.
 
     Returns
     -------
     dict
-        ``{"graded": n_new, "skipped": n_resumed, "results": {id: result}}``.
+        ``{"graded": n, "skipped": n_unchanged, "reasons": {reason: n}, "results": {id: result},
+        "lost": [ids], "rejected": [ids]}``.
+
+    Raises
+    ------
+    autograder.discovery.SubmissionLayoutError
+        The folder holds no submission of ``lab`` (or is one level too deep).
+    autograder.resume.OutFolderError
+        ``out`` holds another lab's results.
     """
-    from autograder import runner
+    from autograder import discovery, gradebook, resume, runner
     from autograder.sandbox import Limits
 
     root = Path(root or runner.course_root()).resolve()
     submissions, out = Path(submissions).resolve(), Path(out).resolve()
     limits = limits or Limits()
+    cap = int(limits.max_notebook_mb * (1 << 20))
+    subs = discovery.find_submissions(submissions, lab, root, lister=list_submissions)
+    course = Path(course).resolve() if course else _nbgrader_course(submissions)
+    resume.claim_out(out, lab)
     for sub in ("results", "feedback"):
         (out / sub).mkdir(parents=True, exist_ok=True)
     for stale in list((out / "results").glob(_TMP_PREFIX + "*")) + list((out / "feedback").glob(_TMP_PREFIX + "*")):
         stale.unlink(missing_ok=True)
-    subs = list_submissions(submissions, lab)
+    module = runner.load_checks(lab, root)
+    spec = gradebook.lab_cells(root, lab, module)
+    version = gradebook.lab_checks_version(root, lab, module)
     results = load_results(out, lab)
-    todo = [(sid, path) for sid, path in subs if sid not in results]
+    wanted = set(students or ())
+    unknown = sorted(wanted - {sid for sid, _ in subs})
+    if unknown:
+        raise discovery.SubmissionLayoutError(f"no {lab} submission of {', '.join(unknown)} in {submissions}")
+    todo, reasons, planned = [], {}, {}
+    for sid, path in subs:
+        sha = resume.file_hash(path, cap)
+        stamp = resume.read_timestamp(path)
+        planned[sid] = (sha, stamp)
+        reason = resume.regrade_reason(results.get(sid), sha256=sha, timestamp=stamp, version=version,
+                                       forced=force or sid in wanted)
+        if reason is not None:
+            todo.append((sid, path))
+            reasons[reason] = reasons.get(reason, 0) + 1
+        note = discovery.notebook_warning(sid, path, lab)
+        if note:
+            log(f"{sid}: {note}")
     grader = None
     if todo and not scheduler:
         from autograder.grading import Grader
 
         # start the zygote first: its imports overlap with the preparation below
-        grader = Grader(lab, root, jobs=jobs, limits=limits, use_bwrap=use_bwrap, hide=[submissions, out])
-    module = runner.load_checks(lab, root)
-    cells_spec = _grade_cells(root, lab, module)
+        grader = Grader(lab, root, jobs=jobs, limits=limits, use_bwrap=use_bwrap, hide=[submissions, out]
+                        + ([course / d for d in ("gradebook.db", "autograded", "feedback")] if course else []))
     skipped = len(subs) - len(todo)
     if skipped:
-        log(f"resuming: {skipped} of {len(subs)} submissions already graded")
+        log(f"resuming: {skipped} of {len(subs)} submissions unchanged since they were graded")
+
     def load(path):
         if path is None:
             return None
         try:
-            return _read_capped(path, int(limits.max_notebook_mb * (1 << 20)))
+            return _read_capped(path, cap)
         except OSError:
             return b""
 
@@ -417,7 +308,16 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
     # derived files of results written before an interruption; the gradebook (slow to open) is
     # brought up to date in the background while the zygote imports its libraries
     write_grades_csv(out, results)
-    gb_thread = _GradebookThread(out, lab, cells_spec, [results[sid] for sid, _ in subs if sid in results])
+    todo_ids = {sid for sid, _ in todo}
+    db, gb_kwargs = out / "gradebook.db", {}
+    if course is not None:
+        config = gradebook.course_config(course / "nbgrader_config.py"
+                                         if (course / "nbgrader_config.py").is_file() else None)
+        db = course / "gradebook.db"
+        gb_kwargs = {"course_id": str(config.CourseDirectory.get("course_id", "")) or "",
+                     "late": gradebook.late_plugin(config)}
+    gb_thread = gradebook.GradebookThread(db, lab, spec, [results[sid] for sid, _ in subs
+                                                          if sid in results and sid not in todo_ids], **gb_kwargs)
     gb_thread.start()
     if grader is not None:
         try:
@@ -429,31 +329,59 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
             raise
     bar = _progress(len(subs), skipped, progress)
     lock = threading.Lock()
-    new = []
+    new, rejected = [], []
+    paths = dict(subs)
+    released = _released_notebook(root, lab, spec[0])
+    csv_clock = [0.0]
 
-    def record(result):
-        sid = result["student_id"]
+    def record(result, expected=None):
+        sid = result.get("student_id")
+        why = _mismatch(result, sid if expected is None else expected, lab, version)
+        if why:
+            # never file one submission's result under another: keep the submission as not graded
+            from autograder.grading import failure_record
+
+            sid = sid if expected is None else expected
+            log(f"{sid}: a result was rejected ({why}); it will be graded again")
+            with lock:
+                rejected.append(sid)
+            result = failure_record(lab, module, sid, _name(paths.get(sid)), f"result rejected: {why}",
+                                    checks_version=version)
+        sha, stamp = planned.get(sid, ("", None))
+        result["timestamp"] = stamp
+        result["manual_max_score"] = float(sum(m[1] for m in spec[2]))
+        submitted = _outputs_for(result, paths.get(sid), load, sha)
+        if submitted is not None:
+            from autograder import outputs
+
+            result["answers"] = outputs.written_answers(submitted)
         stem = _file_stem(sid)
         data = json.dumps(result, indent=1, ensure_ascii=False, allow_nan=False).encode("utf-8", "surrogateescape")
         write_atomic(out / "results" / f"{stem}.json", data)
-        write_atomic(out / "feedback" / f"{stem}.html", render_feedback(result).encode("utf-8", "surrogateescape"))
+        page = render_feedback(result, submitted).encode("utf-8", "surrogateescape")
+        write_atomic(out / "feedback" / f"{stem}.html", page)
+        if course is not None:
+            _write_course_outputs(course, lab, spec, result, submitted, released, paths.get(sid), page, log)
         with lock:
             results[sid] = result
             new.append(sid)
             gb_thread.queue.put(result)
             if bar is not None:
                 bar.update(1)
+            if time.monotonic() - csv_clock[0] > 1.0:  # a crash leaves a grades.csv at most a second old
+                write_grades_csv(out, results)
+                csv_clock[0] = time.monotonic()
 
     lost = []
     if todo:
         if scheduler:
-            _run_dask(scheduler, lab, root, todo, load, record, limits, use_bwrap, jobs)
+            lost = _run_dask(scheduler, lab, root, todo, load, record, limits, use_bwrap, jobs, module, version, log)
         elif workers:
             lost = _dispatch(workers, todo, record)
         else:
             with grader:
                 for sid, path in todo:
-                    record(grader.grade(sid, load(path), _name(path)))
+                    record(grader.grade(sid, load(path), _name(path)), sid)
     if grader is not None:
         grader.close()
     if bar is not None:
@@ -462,7 +390,75 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
     write_grades_csv(out, results)
     if lost:
         log(f"{len(lost)} submission(s) were not graded because a grading process died; run again to grade them")
-    return {"graded": len(new), "skipped": skipped, "results": results, "lost": lost}
+    return {"graded": len(new), "skipped": skipped, "reasons": reasons, "results": results, "lost": lost,
+            "rejected": rejected}
+
+
+def _mismatch(result, student_id, lab, version):
+    """Why ``result`` is not the result of ``student_id``'s ``lab`` graded with checks ``version`` (or ``None``)."""
+    if not isinstance(result, dict):
+        return "not a result record"
+    if result.get("student_id") != student_id:
+        return f"it is for student {result.get('student_id')!r}"
+    if result.get("lab") != lab:
+        return f"it is for {result.get('lab')!r}"
+    if result.get("checks_version") not in (version, "") and result.get("status") != "error":
+        return f"it was graded with other checks ({result.get('checks_version')} instead of {version})"
+    return None
+
+
+def _released_notebook(root, lab, nb_name):
+    from autograder import runner
+
+    path = Path(root) / "labs" / lab / f"{nb_name}.ipynb"
+    try:
+        return runner.read_notebook(path)
+    except Exception:
+        return {"cells": [], "metadata": {}}
+
+
+def _outputs_for(result, path, load, sha):
+    """The submitted notebook a result was graded from (``None`` when it changed or is unreadable)."""
+    from autograder import resume, runner
+
+    if path is None:
+        return None
+    data = load(path)
+    if data is None or (result.get("submission_sha256") and resume.content_hash(data) != result["submission_sha256"]):
+        return None
+    try:
+        return runner.read_notebook(data)
+    except Exception:
+        return None
+
+
+def _copy_plain(src_dir, dest_dir, names):
+    for name in names:
+        src = Path(src_dir) / name
+        if src.is_file() and not src.is_symlink():
+            write_atomic(Path(dest_dir) / name, _read_capped(src, 4096)[:4096])
+
+
+def _write_course_outputs(course, lab, spec, result, submitted, released, path, page, log):
+    """``autograded/<id>/<lab>/`` and ``feedback/<id>/<lab>/`` in the nbgrader course (see autograder.outputs)."""
+    from autograder import outputs
+
+    sid = result["student_id"]
+    if _file_stem(sid) != sid:
+        log(f"{sid!r}: not a usable folder name; no autograded notebook or nbgrader feedback written")
+        return
+    nb_name = spec[0]
+    auto_dir = course / "autograded" / sid / lab
+    fb_dir = course / "feedback" / sid / lab
+    for d in (auto_dir, fb_dir):
+        d.mkdir(parents=True, exist_ok=True)
+    if submitted is not None:
+        text = outputs.autograded_notebook(submitted, released, result, spec[1])
+        write_atomic(auto_dir / f"{nb_name}.ipynb", text.encode("utf-8", "surrogateescape"))
+    write_atomic(fb_dir / f"{nb_name}.html", page)
+    if path is not None:
+        for d in (auto_dir, fb_dir):
+            _copy_plain(Path(path).parent, d, outputs.COPIED_FILES)
 
 
 def _fork_workers(grader, lab, root, limits, load):
@@ -530,7 +526,7 @@ def _dispatch(workers, todo, record):
                 with lost_lock:
                     lost.append(sid)
                 return
-            record(result)
+            record(result, sid)
         try:
             conn.send(None)
         except OSError:
@@ -556,13 +552,64 @@ def _name(path):
     return path.name if path is not None else None
 
 
-def _run_dask(address, lab, root, todo, load, record, limits, use_bwrap, jobs):
+def _run_dask(address, lab, root, todo, load, record, limits, use_bwrap, jobs, module, version, log=print):
+    """Grade ``todo`` on a dask cluster; return the ids no worker could grade.
+
+    Every task key names this run and the submission (two runs on one scheduler never share a
+    task), each result is checked against the submission it claims to be for before it is
+    recorded (:func:`_mismatch`), and a worker that fails costs only its own tasks: they go to
+    the other workers, and a submission no worker can grade is recorded with status ``error``.
+    """
+    import hashlib
+    import uuid
+
     from dask.distributed import Client, as_completed
 
-    from autograder.grading import grade_unit
+    from autograder.grading import failure_record, grade_task
 
+    run = uuid.uuid4().hex[:12]
     with Client(address) as client:
-        futures = [client.submit(grade_unit, lab, str(root), sid, load(path), _name(path), limits.to_dict(), use_bwrap,
-                                 jobs or 2, pure=False, key=f"grade-{i}") for i, (sid, path) in enumerate(todo)]
-        for future in as_completed(futures):
-            record(future.result())
+        pending = {}
+
+        def submit(sid, path, data, attempt, avoid):
+            digest = hashlib.sha256(sid.encode("utf-8", "surrogateescape")).hexdigest()[:12]
+            extra = {}
+            if avoid:
+                allowed = [w for w in client.scheduler_info()["workers"] if w not in avoid]
+                if not allowed:
+                    return None
+                extra = {"workers": allowed, "allow_other_workers": False}
+            fut = client.submit(grade_task, lab, str(root), sid, data, _name(path), limits.to_dict(), use_bwrap,
+                                jobs or 2, pure=False, key=f"grade-{lab}-{run}-{digest}-{attempt}", **extra)
+            pending[fut.key] = (sid, path, data, attempt, avoid)
+            return fut
+
+        futures = [submit(sid, path, load(path), 0, frozenset()) for sid, path in todo]
+        queue = as_completed(futures)
+        for future in queue:
+            sid, path, data, attempt, avoid = pending.pop(future.key)
+            try:
+                outcome = future.result()
+                bad_worker, why = (outcome[1], outcome[2]) if outcome[0] != "ok" else (None, None)
+            except Exception as exc:  # the worker died, or the task could not run
+                outcome, bad_worker, why = None, None, f"{type(exc).__name__}: {exc}"
+                try:
+                    bad_worker = next(iter(client.who_has(future).get(future.key, ())), None)
+                except Exception:
+                    pass
+            if why is None:
+                record(outcome[1], sid)
+                continue
+            retry = None
+            if attempt < 3:
+                retry = submit(sid, path, data, attempt + 1, avoid | ({bad_worker} if bad_worker else set()))
+            if retry is not None:
+                log(f"{sid}: worker {bad_worker or '?'} failed ({why}); trying another worker")
+                queue.add(retry)
+            else:
+                log(f"{sid}: no worker could grade it ({why})")
+                from autograder import resume
+
+                record(failure_record(lab, module, sid, _name(path), f"no dask worker could grade it: {why}",
+                                      sha256=resume.content_hash(data), checks_version=version), sid)
+    return []

@@ -15,10 +15,10 @@ import threading
 import time
 from pathlib import Path
 
-from autograder import framework, plain, runner
+from autograder import framework, plain, resume, runner
 from autograder.sandbox import ChildDied, Limits, Sandbox
 
-__all__ = ["Grader", "RemoteStudent", "grade_unit"]
+__all__ = ["Grader", "RemoteStudent", "grade_unit", "grade_task", "failure_record", "not_run_checks"]
 
 
 class RemoteStudent:
@@ -141,6 +141,10 @@ class Grader:
                 self.sandbox.close()
             raise
         self.max_score = runner.max_score(self.module)
+        from autograder import gradebook
+
+        # what grades this lab, stamped on every result so that resume (and the batch) can tell
+        self.checks_version = gradebook.lab_checks_version(self.root, lab, self.module)
         import scipy.optimize  # noqa: F401  (used by expect_close(sort="complex"); import while the zygote starts)
         self._slots = queue.Queue()
         for i in range(self.jobs):
@@ -168,22 +172,20 @@ class Grader:
         slot = self._slots.get()
         try:
             self._ensure_sandbox()
-            return self._grade(slot, str(student_id), notebook_bytes, notebook_name)
+            rec = self._grade(slot, str(student_id), notebook_bytes, notebook_name)
         except Exception as exc:  # the grader's own failure: say so, never lose the batch
             why = f"internal grader error: {type(exc).__name__}: {exc}"
-            return self._record(student_id, notebook_name, self._not_run(why), [], time.perf_counter(), {},
-                                fatal={"status": "error", "message": why})
+            rec = self._record(student_id, notebook_name, self._not_run(why), [], time.perf_counter(), {},
+                               fatal={"status": "error", "message": why})
         finally:
             self._slots.put(slot)
+        # what was graded: the batch checks these before it records the result, and resumes on them
+        rec["submission_sha256"] = resume.content_hash(notebook_bytes)
+        rec["checks_version"] = self.checks_version
+        return rec
 
     def _not_run(self, reason):
-        out = []
-        for fn in framework.checks_of(self.module):
-            spec = fn.__check__
-            out.append({"name": spec.name, "functions": list(spec.functions), "hidden": spec.hidden, "points": 0.0,
-                        "max_points": spec.points, "passed": False, "status": "not run", "message": reason,
-                        "seconds": 0.0})
-        return out
+        return not_run_checks(self.module, reason)
 
     def _grade(self, slot, student_id, notebook_bytes, notebook_name):
         t0 = time.perf_counter()
@@ -237,6 +239,85 @@ _GRADERS = {}
 _GRADERS_LOCK = threading.Lock()
 
 
+def not_run_checks(module, reason):
+    """Return a "not run" record for every check of ``module`` (all worth 0 points).
+
+    Parameters
+    ----------
+    module : module
+        A check module.
+    reason : str
+        Why the checks did not run (shown to the student).
+
+    Returns
+    -------
+    list of dict
+    """
+    out = []
+    for fn in framework.checks_of(module):
+        spec = fn.__check__
+        out.append({"name": spec.name, "functions": list(spec.functions), "hidden": spec.hidden, "points": 0.0,
+                    "max_points": spec.points, "passed": False, "status": "not run", "message": reason,
+                    "seconds": 0.0})
+    return out
+
+
+def failure_record(lab, module, student_id, notebook_name, message, *, sha256="", checks_version=""):
+    """The result of a submission the grading machinery (not the student) failed to grade.
+
+    Its status is ``"error"``: it scores 0 now and is graded again by the next ``course grade`` run.
+
+    Parameters
+    ----------
+    lab : str
+    module : module
+        The lab's check module.
+    student_id : str
+    notebook_name : str or None
+    message : str
+    sha256, checks_version : str, optional
+
+    Returns
+    -------
+    dict
+        A result record.
+    """
+    checks = not_run_checks(module, f"not graded: {message}")
+    return {"student_id": student_id, "lab": lab, "notebook": notebook_name, "score": 0.0,
+            "max_score": runner.max_score(module), "status": "error", "message": message, "checks": checks,
+            "cell_errors": [], "sandbox": "none", "sandbox_detail": {}, "seconds": 0.0,
+            "graded_at": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+            "submission_sha256": sha256, "checks_version": checks_version}
+
+
+def grade_task(lab, root, student_id, notebook_bytes, notebook_name=None, limits=None, use_bwrap=None, jobs=2):
+    """Run :func:`grade_unit` on a dask worker and report a failure of the worker itself as data.
+
+    A worker that cannot grade (its kit has no checks for the lab, its sandbox cannot start...) must
+    cost only the submissions it was given, which the batch sends to another worker.
+
+    Parameters
+    ----------
+    lab, root, student_id, notebook_bytes, notebook_name, limits, use_bwrap, jobs
+        As :func:`grade_unit`.
+
+    Returns
+    -------
+    tuple
+        ``("ok", result)`` or ``("worker error", worker address, message)``.
+    """
+    try:
+        return ("ok", grade_unit(lab, root, student_id, notebook_bytes, notebook_name, limits, use_bwrap, jobs))
+    except Exception as exc:
+        try:
+            from distributed import get_worker
+
+            address = get_worker().address
+        except Exception:
+            address = None
+        return ("worker error", address, f"{type(exc).__name__}: {exc}")
+
+
 def grade_unit(lab, root, student_id, notebook_bytes, notebook_name=None, limits=None, use_bwrap=None, jobs=2):
     """Grade one submission with this process's cached :class:`Grader` (used by dask workers).
 
@@ -257,7 +338,10 @@ def grade_unit(lab, root, student_id, notebook_bytes, notebook_name=None, limits
     dict
         The result record.
     """
-    key = (lab, str(root), repr(sorted((limits or {}).items())), use_bwrap)
+    # a changed check module (new mtime) gets a new grader: a long-lived worker never grades with old checks
+    path = Path(root) / "autograder" / "checks" / f"{lab}.py"
+    stamp = path.stat().st_mtime_ns if path.is_file() else None
+    key = (lab, str(root), repr(sorted((limits or {}).items())), use_bwrap, stamp)
     with _GRADERS_LOCK:
         grader = _GRADERS.get(key)
         if grader is None:

@@ -20,6 +20,8 @@ def add_arguments(parser):
     parser.add_argument("--submission-timeout", type=float, default=None, help="seconds for one submission overall")
     parser.add_argument("--memory-mb", type=int, default=None, help="memory per submission on top of the libraries")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--force", action="store_true", help="regrade every submission (not only new or changed)")
+    parser.add_argument("--student", action="append", default=[], metavar="ID", help="regrade this student (repeatable)")
 
 
 def run(args):
@@ -37,20 +39,31 @@ def run(args):
     use_bwrap = False if args.no_bwrap else None
     if use_bwrap is None and not bwrap_path():
         print("course grade: bubblewrap (bwrap) is not installed: grading with resource limits only")
+    from autograder import discovery, resume
+
     try:
         runner.load_checks(args.lab, args.root)
     except LookupError as exc:
+        labs = discovery.known_labs(args.root or runner.course_root())
+        print(f"course grade: {exc}; the labs are: {', '.join(labs) or 'none'}")
+        return 2
+    try:
+        summary = batch.grade_batch(args.lab, args.submissions, args.out, root=args.root, jobs=args.jobs,
+                                    scheduler=args.scheduler, limits=limits, use_bwrap=use_bwrap,
+                                    progress=not args.quiet, force=args.force, students=args.student)
+    except (discovery.SubmissionLayoutError, resume.OutFolderError) as exc:
         print(f"course grade: {exc}")
         return 2
-    summary = batch.grade_batch(args.lab, args.submissions, args.out, root=args.root, jobs=args.jobs,
-                                scheduler=args.scheduler, limits=limits, use_bwrap=use_bwrap,
-                                progress=not args.quiet)
     results = summary["results"]
     statuses = {}
     for rec in results.values():
         statuses[rec["status"]] = statuses.get(rec["status"], 0) + 1
-    print(f"graded {summary['graded']} new, {summary['skipped']} already done; "
+    why = ", ".join(f"{n} {k}" for k, n in sorted(summary["reasons"].items()))
+    print(f"graded {summary['graded']}" + (f" ({why})" if why else "") + f", {summary['skipped']} unchanged; "
           + ", ".join(f"{n} {k}" for k, n in sorted(statuses.items())) + f" -> {args.out / 'grades.csv'}")
+    if summary.get("rejected"):
+        print(f"{len(summary['rejected'])} result(s) rejected (not for the submission sent): run the command again")
+        return 1
     if summary.get("lost"):
         print(f"{len(summary['lost'])} submission(s) not graded (a grading process died): run the command again")
         return 1

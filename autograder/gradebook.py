@@ -1,0 +1,443 @@
+"""nbgrader's gradebook as ``course grade`` fills it: grade cells, timestamps, late penalties, manual cells.
+
+The lab's grade cells come from its instructor notebook: the autograded test cells (``grade``
+without ``solution``: their score is the points of the checks of the functions they call) and the
+manually graded cells (``grade`` and ``solution``: a written answer, scored by a person in
+formgrader). A result is written into the gradebook exactly as ``nbgrader autograde`` would:
+the submission's timestamp, each test cell's ``auto_score``, every manual cell marked
+``needs_manual_grade`` (an untouched answer scores 0 with the comment "No response."), and the
+late penalty of nbgrader's :class:`~nbgrader.plugins.LateSubmissionPlugin` as configured for
+the course. A score above its cell's maximum is refused loudly, never stored.
+"""
+from __future__ import annotations
+
+import contextlib
+import datetime as _dt
+import os
+import re
+import sys
+import threading
+from pathlib import Path
+
+__all__ = ["GradebookError", "lab_cells", "grade_cells", "manual_cells", "lab_checks_version", "GradebookWriter",
+           "sync_gradebook", "GradebookThread", "cell_scores", "course_config", "late_plugin"]
+
+#: The text nbgrader puts in a released written-answer cell (course/nbgrader_config.py).
+TEXT_STUB = "YOUR ANSWER HERE"
+
+
+class GradebookError(RuntimeError):
+    """A result cannot be recorded consistently (a score above its maximum, a cell missing...)."""
+
+
+def _instructor_notebook(root, lab):
+    from autograder import runner
+
+    sol = Path(root) / "solutions" / lab
+    paths = sorted(sol.glob("*.ipynb")) if sol.is_dir() else []
+    preferred = [p for p in paths if p.stem == lab] or paths
+    return (preferred[0], runner.read_notebook(preferred[0])) if preferred else (None, None)
+
+
+def lab_cells(root, lab, module=None):
+    """The lab's notebook name, autograded test cells and manual cells.
+
+    Parameters
+    ----------
+    root : Path
+        Course folder.
+    lab : str
+    module : module, optional
+        The lab's check module (used when the lab has no instructor notebook).
+
+    Returns
+    -------
+    (str, list, list)
+        ``(notebook name, [(grade_id, points, [function names])], [(grade_id, points, cell_type)])``.
+    """
+    from autograder import course_check, framework, runner
+
+    path, nb = _instructor_notebook(root, lab)
+    if nb is not None:
+        cells = course_check._test_cell_functions(nb)
+        manual = manual_cells(nb)
+        if cells or manual:
+            return path.stem, cells, manual
+    module = module or runner.load_checks(lab, root)
+    names = sorted({n for f in framework.checks_of(module) for n in f.__check__.functions})
+    return lab, [("autograder", runner.max_score(module), names)], []
+
+
+def grade_cells(root, lab, module=None):
+    """``(notebook name, [(grade_id, points, [function names])])`` of the lab's autograded cells.
+
+    Parameters
+    ----------
+    root : Path
+    lab : str
+    module : module, optional
+
+    Returns
+    -------
+    (str, list)
+    """
+    name, cells, _manual = lab_cells(root, lab, module)
+    return name, cells
+
+
+def manual_cells(nb):
+    """``[(grade_id, points, cell_type)]`` of a notebook's manually graded cells (``grade`` and ``solution``).
+
+    Parameters
+    ----------
+    nb : NotebookNode
+
+    Returns
+    -------
+    list of tuple
+
+    Examples
+    --------
+    >>> from autograder.runner import Node
+    >>> nb = Node.wrap({"cells": [{"cell_type": "markdown", "source": "", "metadata": {"nbgrader": {
+    ...     "grade": True, "solution": True, "grade_id": "explain", "points": 2}}}]})
+    >>> manual_cells(nb)
+    [('explain', 2.0, 'markdown')]
+    """
+    out = []
+    for cell in nb.get("cells", []):
+        meta = (cell.get("metadata") or {}).get("nbgrader") or {}
+        if meta.get("grade") and meta.get("solution"):
+            out.append((str(meta.get("grade_id", "?")), float(meta.get("points", 0)), cell.get("cell_type")))
+    return out
+
+
+def lab_checks_version(root, lab, module=None):
+    """The version of what grades ``lab`` (see :func:`autograder.resume.checks_version`).
+
+    Parameters
+    ----------
+    root : Path
+    lab : str
+    module : module, optional
+
+    Returns
+    -------
+    str
+    """
+    from autograder import resume
+
+    try:
+        _name, cells, manual = lab_cells(root, lab, module)
+    except Exception:  # no notebook and no module: the module hash alone says so
+        cells, manual = [], []
+    return resume.checks_version(root, lab, [(c[0], c[1]) for c in cells] + [(m[0], m[1]) for m in manual])
+
+
+def cell_scores(result, cells):
+    """``{grade_id: points}`` of a result's checks, summed per autograded cell.
+
+    Parameters
+    ----------
+    result : dict
+    cells : list
+        ``[(grade_id, points, [function names])]``.
+
+    Returns
+    -------
+    dict
+    """
+    scores = {}
+    for grade_id, _points, names in cells:
+        scores[grade_id] = sum(c.get("points", 0.0) for c in result.get("checks", [])
+                               if set(c.get("functions", [])) & set(names))
+    return scores
+
+
+def course_config(config_file=None):
+    """Load the course's nbgrader configuration (``course/nbgrader_config.py``) as a traitlets Config.
+
+    Parameters
+    ----------
+    config_file : Path, optional
+
+    Returns
+    -------
+    traitlets.config.Config
+    """
+    from traitlets.config.loader import PyFileConfigLoader
+
+    path = Path(config_file) if config_file else Path(__file__).resolve().parent.parent / "course" / "nbgrader_config.py"
+    loader = PyFileConfigLoader(path.name, str(path.parent))
+    return loader.load_config()
+
+
+def late_plugin(config=None):
+    """nbgrader's late-submission plugin as the course configures it (``LateSubmissionPlugin.penalty_method``).
+
+    Parameters
+    ----------
+    config : traitlets.config.Config, optional
+        Default :func:`course_config`.
+
+    Returns
+    -------
+    nbgrader.plugins.LateSubmissionPlugin
+    """
+    from nbgrader.plugins import LateSubmissionPlugin
+
+    return LateSubmissionPlugin(config=config if config is not None else course_config())
+
+
+def _parse_timestamp(text):
+    """nbgrader's own timestamp parser (``timestamp.txt``), or ``None``."""
+    if not text:
+        return None
+    from nbgrader.utils import parse_utc
+
+    try:
+        return parse_utc(text)
+    except Exception:
+        return None
+
+
+def _use_inprocess_alembic_head():
+    """Let nbgrader read its schema version in this process instead of running the ``alembic`` script.
+
+    nbgrader asks a subprocess (``alembic heads``) for the version it stamps into a new gradebook;
+    that costs a Python start-up. The same answer comes from alembic's API in milliseconds; if that
+    fails for any reason nbgrader's own function is used.
+    """
+    import nbgrader
+    import nbgrader.api as api
+
+    if getattr(api.get_alembic_version, "_inprocess", False):
+        return
+    original = api.get_alembic_version
+
+    def head():
+        try:
+            from alembic.config import Config
+            from alembic.script import ScriptDirectory
+
+            cfg = Config()
+            cfg.set_main_option("script_location", os.path.join(os.path.dirname(nbgrader.__file__), "alembic"))
+            return ScriptDirectory.from_config(cfg).get_current_head()
+        except Exception:
+            return original()
+
+    head._inprocess = True
+    api.get_alembic_version = head
+
+
+@contextlib.contextmanager
+def _quiet():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # nbgrader's SQLAlchemy use warns about its own sessions
+        yield
+
+
+class GradebookWriter:
+    """Writes results into an nbgrader gradebook through nbgrader's API, from one thread.
+
+    Opening a gradebook is slow (nbgrader checks the schema), so one writer stays open for a
+    whole run; :meth:`write` is idempotent.
+
+    Parameters
+    ----------
+    db : Path
+        The gradebook file (created when missing).
+    lab : str
+    spec : (str, list, list)
+        :func:`lab_cells`.
+    course_id : str, optional
+    late : LateSubmissionPlugin, optional
+        Default: the course's configuration.
+    released : dict, optional
+        ``{grade_id: source}`` of the released manual cells (an unchanged answer scores 0).
+    """
+
+    def __init__(self, db, lab, spec, *, course_id="", late=None, released=None):
+        from nbgrader.api import Gradebook, MissingEntry
+
+        # nbgrader runs the `alembic` script of its own environment when it creates a database
+        bindir = str(Path(sys.executable).parent)
+        if bindir not in os.environ.get("PATH", "").split(os.pathsep):
+            os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
+        _use_inprocess_alembic_head()
+        self.lab = lab
+        self.nb_name, self.cells, self.manual = spec[0], spec[1], (spec[2] if len(spec) > 2 else [])
+        self._missing = MissingEntry
+        self.late = late if late is not None else late_plugin()
+        self.released = released or {}
+        with _quiet():
+            self.gb = Gradebook(f"sqlite:///{Path(db).resolve()}", course_id)
+            self.gb.update_or_create_assignment(lab)
+            self.gb.update_or_create_notebook(self.nb_name, lab)
+            for grade_id, points, _names in self.cells:
+                self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
+                                                    cell_type="code")
+            for grade_id, points, cell_type in self.manual:
+                self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
+                                                    cell_type=cell_type or "markdown")
+                self.gb.update_or_create_solution_cell(grade_id, self.nb_name, lab)
+            self.gb.db.commit()
+
+    def write(self, results):
+        """Record every result in ``results`` (a list of result records) and commit.
+
+        Raises
+        ------
+        GradebookError
+            When a cell's score would exceed its maximum (nothing of that result is kept).
+        """
+        gb, lab = self.gb, self.lab
+        with _quiet():
+            for rec in results:
+                try:
+                    self._write_one(rec)
+                except Exception:
+                    gb.db.rollback()
+                    raise
+            gb.db.commit()
+
+    def _write_one(self, rec):
+        gb, lab, nb_name = self.gb, self.lab, self.nb_name
+        sid = rec["student_id"]
+        gb.update_or_create_student(sid)
+        stamp = _parse_timestamp(rec.get("timestamp"))
+        submission = gb.update_or_create_submission(lab, sid, **({"timestamp": stamp} if stamp else {}))
+        scores = cell_scores(rec, self.cells)
+        for grade_id, points, _names in self.cells:
+            score = float(scores.get(grade_id, 0.0))
+            if score > float(points) + 1e-9:
+                raise GradebookError(f"{lab} {sid}: cell {grade_id} would score {score:g} of {float(points):g} "
+                                     "points (the checks and the notebook's points disagree: run course check)")
+            grade = self._find(gb.find_grade, grade_id, sid)
+            grade.auto_score = score
+            # like nbgrader: an instructor's manual override stays and is marked for review
+            grade.needs_manual_grade = grade.manual_score is not None
+        answers = rec.get("answers") or {}
+        for grade_id, _points, _cell_type in self.manual:
+            grade = self._find(gb.find_grade, grade_id, sid)
+            comment = self._find(gb.find_comment, grade_id, sid)
+            text = answers.get(grade_id)
+            if text is None or text.strip() in ("", TEXT_STUB, self.released.get(grade_id, TEXT_STUB).strip()):
+                grade.auto_score, grade.needs_manual_grade = 0.0, False
+                comment.auto_comment = "No response."
+            else:
+                grade.auto_score, grade.needs_manual_grade = None, True
+                comment.auto_comment = None
+        nb = gb.find_submission_notebook(nb_name, lab, sid)
+        nb.late_submission_penalty = None
+        if submission.total_seconds_late > 0:
+            penalty = self.late.late_submission_penalty(sid, nb.score, submission.total_seconds_late)
+            if penalty is not None:
+                nb.late_submission_penalty = max(0.0, min(float(penalty), float(nb.score)))
+
+    def _find(self, finder, grade_id, sid):
+        try:
+            return finder(grade_id, self.nb_name, self.lab, sid)
+        except self._missing:
+            # a cell added to the lab after this submission was first recorded: nbgrader creates the
+            # rows only when a submission is added, so add the missing ones now
+            from nbgrader.api import Comment, Grade
+
+            nb = self.gb.find_submission_notebook(self.nb_name, self.lab, sid)
+            if finder == self.gb.find_grade:
+                cell = self.gb.find_grade_cell(grade_id, self.nb_name, self.lab)
+                self.gb.db.add(Grade(cell_id=cell.id, notebook=nb))
+            else:
+                cell = self.gb.find_solution_cell(grade_id, self.nb_name, self.lab)
+                self.gb.db.add(Comment(cell_id=cell.id, notebook=nb))
+            self.gb.db.flush()
+            return finder(grade_id, self.nb_name, self.lab, sid)
+
+    def close(self):
+        """Close the gradebook."""
+        self.gb.close()
+
+
+def sync_gradebook(db, lab, results, spec, only=None, **kwargs):
+    """Record results in an nbgrader gradebook (idempotent).
+
+    Parameters
+    ----------
+    db : Path
+        Gradebook file.
+    lab : str
+    results : dict
+        ``{student_id: result}``.
+    spec : tuple
+        :func:`lab_cells`.
+    only : iterable of str, optional
+        Limit to these student ids.
+    **kwargs
+        Passed to :class:`GradebookWriter`.
+    """
+    writer = GradebookWriter(db, lab, spec, **kwargs)
+    try:
+        writer.write([results[sid] for sid in sorted(only if only is not None else results)])
+    finally:
+        writer.close()
+
+
+class GradebookThread(threading.Thread):
+    """Keeps the gradebook up to date while grading runs: resumed results first, then each new one.
+
+    Parameters
+    ----------
+    db : Path
+    lab : str
+    spec : tuple
+    resumed : list of dict
+    **kwargs
+        Passed to :class:`GradebookWriter`.
+    """
+
+    def __init__(self, db, lab, spec, resumed, **kwargs):
+        super().__init__(daemon=True)
+        import queue
+
+        self.args_ = (db, lab, spec)
+        self.kwargs_ = kwargs
+        self.queue = queue.Queue()
+        self.resumed = resumed
+        self.error = None
+
+    def run(self):
+        import queue
+
+        try:
+            writer = GradebookWriter(*self.args_, **self.kwargs_)
+        except Exception as exc:  # reported by finish(); the result files stay the source of truth
+            self.error = exc
+            return
+        done = False
+        try:
+            if self.resumed:
+                writer.write(self.resumed)
+            while not done:
+                batch = [self.queue.get()]
+                while True:
+                    try:
+                        batch.append(self.queue.get_nowait())
+                    except queue.Empty:
+                        break
+                done = batch[-1] is None
+                writer.write([r for r in batch if r is not None])
+        except Exception as exc:
+            self.error = exc
+            while not done and self.queue.get() is not None:  # drain, so finish() never blocks
+                pass
+        finally:
+            writer.close()
+
+    def finish(self):
+        """Wait for the last write; re-raise its error."""
+        self.queue.put(None)
+        self.join()
+        if self.error is not None:
+            raise self.error
