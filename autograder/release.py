@@ -66,7 +66,7 @@ def _normalise(path):
     return (nbformat.writes(nb) + "\n").encode("utf-8")
 
 
-def generate_lab(lab, root):
+def generate_lab(lab, root, db=None):
     """Run ``nbgrader generate_assignment`` for one lab in a scratch course; return its files.
 
     Parameters
@@ -75,6 +75,9 @@ def generate_lab(lab, root):
         Lab folder name under ``solutions/``.
     root : Path
         Course folder.
+    db : Path, optional
+        The course gradebook, where nbgrader records the lab (its notebook, grade cells, solution
+        cells and checksums) as ``nbgrader autograde`` and formgrader need it; default: none.
 
     Returns
     -------
@@ -91,7 +94,8 @@ def generate_lab(lab, root):
     with tempfile.TemporaryDirectory(prefix="course-release-") as tmp:
         tmp = Path(tmp)
         shutil.copytree(root / "solutions" / lab, tmp / "solutions" / lab, ignore=_IGNORE)
-        cmd = _nbgrader_command() + ["generate_assignment", lab, f"--CourseDirectory.root={tmp}", "--no-db",
+        db_args = [f"--CourseDirectory.db_url=sqlite:///{Path(db).resolve()}"] if db else ["--no-db"]
+        cmd = _nbgrader_command() + ["generate_assignment", lab, f"--CourseDirectory.root={tmp}", *db_args,
                                      "--force", "--log-level=WARN"]
         env = dict(os.environ, NBGRADER_COURSE_ROOT=str(tmp))
         proc = subprocess.run(cmd, cwd=config_dir, env=env, capture_output=True, text=True)
@@ -224,7 +228,7 @@ def build_student_bundle(root, dist, labs_dir=None):
     return dist
 
 
-def release(root, labs=None, *, labs_dir=None, dist=None, log=print):
+def release(root, labs=None, *, labs_dir=None, dist=None, gradebook=None, log=print):
     """Release labs into ``labs/`` and rebuild ``dist/student``.
 
     Parameters
@@ -237,6 +241,9 @@ def release(root, labs=None, *, labs_dir=None, dist=None, log=print):
         Where released labs go (default ``root/labs``).
     dist : Path or None, optional
         Student bundle folder (default ``root/dist/student``); ``False`` skips it.
+    gradebook : Path or False, optional
+        The course gradebook that records every released lab (default ``root/gradebook.db``, the
+        one nbgrader's commands use when run from the course root); ``False`` writes none.
     log : callable, optional
 
     Returns
@@ -248,10 +255,11 @@ def release(root, labs=None, *, labs_dir=None, dist=None, log=print):
     labs = list(labs) if labs else lab_names(root)
     labs_dir = Path(labs_dir) if labs_dir else root / "labs"
     written = []
+    db = None if gradebook is False else Path(gradebook or root / "gradebook.db")
     for lab in labs:
         if lab not in lab_names(root):
             raise ReleaseError(f"no instructor notebook for {lab!r} in {root / 'solutions'}")
-        files = generate_lab(lab, root)
+        files = generate_lab(lab, root, db)
         target = labs_dir / lab
         if target.exists():
             shutil.rmtree(target)
@@ -260,7 +268,7 @@ def release(root, labs=None, *, labs_dir=None, dist=None, log=print):
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_bytes(data)
             written.append(path)
-        log(f"released {lab}: {', '.join(sorted(files))} -> {target}")
+        log(f"released {lab}: {', '.join(sorted(files))} -> {target}" + (f" (recorded in {db})" if db else ""))
     if dist is not False:
         bundle = build_student_bundle(root, Path(dist) if dist else root / "dist" / "student", labs_dir)
         log(f"student bundle -> {bundle}")
