@@ -309,13 +309,16 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
     # brought up to date in the background while the zygote imports its libraries
     write_grades_csv(out, results)
     todo_ids = {sid for sid, _ in todo}
-    db, gb_kwargs = out / "gradebook.db", {}
+    from autograder import outputs
+
+    released = _released_notebook(root, lab, spec[0])
+    db, gb_kwargs = out / "gradebook.db", {"released": outputs.written_answers(released)}
     if course is not None:
         config = gradebook.course_config(course / "nbgrader_config.py"
                                          if (course / "nbgrader_config.py").is_file() else None)
         db = course / "gradebook.db"
-        gb_kwargs = {"course_id": str(config.CourseDirectory.get("course_id", "")) or "",
-                     "late": gradebook.late_plugin(config)}
+        gb_kwargs.update(course_id=str(config.CourseDirectory.get("course_id", "")) or "",
+                         late=gradebook.late_plugin(config))
     gb_thread = gradebook.GradebookThread(db, lab, spec, [results[sid] for sid, _ in subs
                                                           if sid in results and sid not in todo_ids], **gb_kwargs)
     gb_thread.start()
@@ -331,7 +334,6 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
     lock = threading.Lock()
     new, rejected = [], []
     paths = dict(subs)
-    released = _released_notebook(root, lab, spec[0])
     csv_clock = [0.0]
 
     def record(result, expected=None):

@@ -285,8 +285,11 @@ class GradebookWriter:
                 self.gb.update_or_create_solution_cell(grade_id, self.nb_name, lab)
             self.gb.db.commit()
 
-    def write(self, results):
+    def write(self, results, fresh=True):
         """Record every result in ``results`` (a list of result records) and commit.
+
+        ``fresh`` says the results were graded just now: a manual score given earlier is then
+        marked for review (as ``nbgrader autograde`` does); results carried over keep their marks.
 
         Raises
         ------
@@ -297,13 +300,13 @@ class GradebookWriter:
         with _quiet():
             for rec in results:
                 try:
-                    self._write_one(rec)
+                    self._write_one(rec, fresh)
                 except Exception:
                     gb.db.rollback()
                     raise
             gb.db.commit()
 
-    def _write_one(self, rec):
+    def _write_one(self, rec, fresh=True):
         gb, lab, nb_name = self.gb, self.lab, self.nb_name
         sid = rec["student_id"]
         gb.update_or_create_student(sid)
@@ -318,7 +321,8 @@ class GradebookWriter:
             grade = self._find(gb.find_grade, grade_id, sid)
             grade.auto_score = score
             # like nbgrader: an instructor's manual override stays and is marked for review
-            grade.needs_manual_grade = grade.manual_score is not None
+            if fresh or grade.manual_score is None:
+                grade.needs_manual_grade = grade.manual_score is not None
         answers = rec.get("answers") or {}
         for grade_id, _points, _cell_type in self.manual:
             grade = self._find(gb.find_grade, grade_id, sid)
@@ -328,7 +332,10 @@ class GradebookWriter:
                 grade.auto_score, grade.needs_manual_grade = 0.0, False
                 comment.auto_comment = "No response."
             else:
-                grade.auto_score, grade.needs_manual_grade = None, True
+                # a person grades it; a score given before is kept, and reviewed when the answer was resubmitted
+                grade.auto_score = None
+                if fresh or grade.manual_score is None:
+                    grade.needs_manual_grade = True
                 comment.auto_comment = None
         nb = gb.find_submission_notebook(nb_name, lab, sid)
         nb.late_submission_penalty = None
@@ -418,7 +425,7 @@ class GradebookThread(threading.Thread):
         done = False
         try:
             if self.resumed:
-                writer.write(self.resumed)
+                writer.write(self.resumed, fresh=False)
             while not done:
                 batch = [self.queue.get()]
                 while True:

@@ -97,7 +97,9 @@ def generate_lab(lab, root, db=None):
         db_args = [f"--CourseDirectory.db_url=sqlite:///{Path(db).resolve()}"] if db else ["--no-db"]
         cmd = _nbgrader_command() + ["generate_assignment", lab, f"--CourseDirectory.root={tmp}", *db_args,
                                      "--force", "--log-level=WARN"]
-        env = dict(os.environ, NBGRADER_COURSE_ROOT=str(tmp))
+        # nbgrader runs its environment's `alembic` script when it creates a gradebook
+        bindir = str(Path(sys.executable).parent)
+        env = dict(os.environ, NBGRADER_COURSE_ROOT=str(tmp), PATH=bindir + os.pathsep + os.environ.get("PATH", ""))
         proc = subprocess.run(cmd, cwd=config_dir, env=env, capture_output=True, text=True)
         out_dir = tmp / "labs" / lab
         if proc.returncode != 0 or not out_dir.is_dir():
