@@ -390,6 +390,10 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
         bar.close()
     gb_thread.finish()
     write_grades_csv(out, results)
+    from autograder import lms, report
+
+    report.write_report(out, lab, {sid: results[sid] for sid, _ in subs if sid in results})
+    lms.write_lms_csv(db, (course or out) / "grades-lms.csv")
     if lost:
         log(f"{len(lost)} submission(s) were not graded because a grading process died; run again to grade them")
     return {"graded": len(new), "skipped": skipped, "reasons": reasons, "results": results, "lost": lost,

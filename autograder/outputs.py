@@ -189,6 +189,11 @@ def autograded_notebook(submitted, released, result, cells):
             new["execution_count"] = count
             new["outputs"] = [{"output_type": "stream", "name": "stdout", "text": _lines(mine) + "\n"}]
             out_cells.append(new)
+    ids = set()
+    for i, cell in enumerate(out_cells):  # nbformat 4.5 wants unique cell ids
+        if not cell.get("id") or cell["id"] in ids or not re.fullmatch(r"[A-Za-z0-9_-]{1,64}", str(cell["id"])):
+            cell["id"] = f"autograded-{i}"
+        ids.add(cell["id"])
     nb = {"cells": out_cells, "metadata": dict(released.get("metadata") or {}), "nbformat": 4, "nbformat_minor": 5}
     node = nbformat.from_dict(json.loads(json.dumps(nb)))
     return nbformat.writes(node) + "\n"
@@ -205,6 +210,16 @@ def _copy_cell(cell):
     if new["cell_type"] == "code":
         new["outputs"], new["execution_count"] = [], None
     return new
+
+
+def _code_cell_numbers(nb):
+    """``{notebook cell index: code cell number as Jupyter counts it}`` (1-based)."""
+    out, count = {}, 0
+    for i, cell in enumerate((nb or {}).get("cells", [])):
+        if cell.get("cell_type") == "code":
+            count += 1
+            out[i] = count
+    return out
 
 
 def _function_sources(nb):
@@ -263,7 +278,8 @@ def render_feedback(result, submitted=None):
             for c in checks)
         parts.append("<table><tr><th>check</th><th>points</th><th>result</th><th>message</th></tr>"
                      f"{rows}</table>")
-    cells = "".join(f"<li>code cell {e(x.get('cell'))}: {e(x.get('error'))}</li>"
+    numbers = _code_cell_numbers(submitted)
+    cells = "".join(f"<li>code cell {e(numbers.get(x.get('cell'), x.get('cell')))}: {e(x.get('error'))}</li>"
                     for x in result.get("cell_errors", []))
     manual = result.get("manual_max_score") or 0
     return (
