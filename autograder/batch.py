@@ -446,25 +446,30 @@ def _copy_plain(src_dir, dest_dir, names):
 
 
 def _write_course_outputs(course, lab, spec, result, submitted, released, path, page, log):
-    """``autograded/<id>/<lab>/`` and ``feedback/<id>/<lab>/`` in the nbgrader course (see autograder.outputs)."""
+    """``autograded/<id>/<lab>/`` in the nbgrader course, as ``nbgrader autograde`` leaves it (autograder.outputs).
+
+    nbgrader's feedback of an earlier grading of this submission is removed: ``nbgrader generate_feedback``
+    then writes the page again, with the new scores and the manual grades and comments from formgrader.
+    """
+    import shutil
+
     from autograder import outputs
 
     sid = result["student_id"]
     if _file_stem(sid) != sid:
-        log(f"{sid!r}: not a usable folder name; no autograded notebook or nbgrader feedback written")
+        log(f"{sid!r}: not a usable folder name; no autograded notebook written for nbgrader")
         return
     nb_name = spec[0]
     auto_dir = course / "autograded" / sid / lab
-    fb_dir = course / "feedback" / sid / lab
-    for d in (auto_dir, fb_dir):
-        d.mkdir(parents=True, exist_ok=True)
+    auto_dir.mkdir(parents=True, exist_ok=True)
     if submitted is not None:
         text = outputs.autograded_notebook(submitted, released, result, spec[1])
         write_atomic(auto_dir / f"{nb_name}.ipynb", text.encode("utf-8", "surrogateescape"))
-    write_atomic(fb_dir / f"{nb_name}.html", page)
     if path is not None:
-        for d in (auto_dir, fb_dir):
-            _copy_plain(Path(path).parent, d, outputs.COPIED_FILES)
+        _copy_plain(Path(path).parent, auto_dir, outputs.COPIED_FILES)
+    stale = course / "feedback" / sid / lab
+    if stale.is_dir() and not stale.is_symlink():
+        shutil.rmtree(stale)
 
 
 def _fork_workers(grader, lab, root, limits, load):

@@ -235,5 +235,7 @@ def claim_out(out, lab):
     if owner and owner != lab:
         raise OutFolderError(f"{out} holds results of {owner}, not {lab}: choose another --out for {lab}")
     if not state.is_file():
+        from autograder.batch import write_atomic  # a run killed here never leaves a half-written file
+
         out.mkdir(parents=True, exist_ok=True)
-        state.write_text(json.dumps({"lab": lab}) + "\n", encoding="utf-8")
+        write_atomic(state, (json.dumps({"lab": lab}) + "\n").encode("utf-8"))

@@ -189,3 +189,19 @@ def test_a_failing_worker_costs_only_its_tasks(cluster, tmp_path, monkeypatch):
     assert _scores(summary) == {sid: (6.0 if nb is FULL else 3.0) for sid, nb in nbs.items()}
     assert {r["status"] for r in summary["results"].values()} == {"graded"}
     assert cache.seen, "the failing worker got no task: the test proved nothing"
+
+
+def test_grades_csv_is_written_while_grading(tmp_path, monkeypatch):
+    subs = tmp_path / "submitted"
+    _put(subs, "alice", FULL)
+    _put(subs, "bob", PARTIAL)
+    sizes = []
+    real = batch.write_grades_csv
+
+    def spy(out, results):
+        sizes.append(len(results))
+        real(out, results)
+
+    monkeypatch.setattr(batch, "write_grades_csv", spy)
+    batch.grade_batch("toylab", subs, tmp_path / "out", root=TOY, jobs=1, **QUIET)
+    assert 1 in sizes, sizes  # a crash after the first result leaves that row in grades.csv, not only the header

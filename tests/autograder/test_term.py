@@ -9,9 +9,10 @@ manual cell, a manual score and a comment -> ``nbgrader export`` with timestamps
 """
 import csv
 import datetime as dt
+import html
 import json
 import os
-import shutil
+import re
 import socket
 import subprocess
 import sys
@@ -22,7 +23,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from autograder import release, runner, synth
+from autograder import release, synth
 
 KIT = Path(__file__).resolve().parent.parent.parent
 BIN = Path(sys.executable).parent
@@ -69,13 +70,16 @@ class Term:
 
     def student(self, name, *args):
         home = self.tmp / f"home-{name}"
+        # one Unix account plays three students: each has its own home (nbgrader's submission cache)
+        # and its id in nbgrader's configuration (CourseDirectory.student_id), as on a shared hub
         return self._run([str(BIN / "nbgrader"), *args, f"--Exchange.root={self.exchange}",
-                          f"--CourseDirectory.course_id={COURSE}"], home, self._env(name, home), True)
+                          f"--CourseDirectory.course_id={COURSE}", f"--CourseDirectory.student_id={name}"],
+                         home, self._env(name, home), True)
 
     def _run(self, cmd, cwd, env, check):
         proc = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
-        self.log.append((" ".join(Path(c).name if i == 0 else c for i, c in enumerate(cmd[:3])),
-                         proc.returncode, (proc.stdout + proc.stderr)[-400:]))
+        shown = " ".join(cmd).replace(str(BIN) + "/", ".venv/bin/").replace(str(self.tmp), "$TERM")
+        self.log.append((f"({Path(cwd).name}) {shown}", proc.returncode, (proc.stdout + proc.stderr)[-600:]))
         if check and proc.returncode != 0:
             raise AssertionError(f"{cmd} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
         return proc
@@ -104,6 +108,7 @@ class Formgrader:
         self.proc = subprocess.Popen(
             [str(BIN / "jupyter"), "server", "--no-browser", "--ip=127.0.0.1", f"--port={self.port}",
              "--ServerApp.port_retries=0", f"--IdentityProvider.token={self.token}",
+             *(["--allow-root"] if os.geteuid() == 0 else []),
              f"--ServerApp.root_dir={term.course}"],
             cwd=term.course, env=env, stdout=subprocess.DEVNULL, stderr=open(term.tmp / "server.log", "wb"))
         for _ in range(600):
@@ -166,6 +171,8 @@ def test_a_term_with_nbgrader(tmp_path, capsys):
     term.work("carol", partial)
     term.student("carol", "submit", LAB)
     term.instructor("collect", LAB)
+    collected = sorted(p.name for p in (term.course / "submitted").iterdir())
+    assert collected == ["alice", "carol"], term.log
     first = _course_grade(term, capsys)
     assert "graded 2 (2 new)" in first
 
@@ -187,7 +194,7 @@ def test_a_term_with_nbgrader(tmp_path, capsys):
     assert 0 < bob_score < auto_max
     for sid in ("alice", "bob", "carol"):
         assert (term.course / "autograded" / sid / LAB / f"{LAB}.ipynb").is_file()
-        assert (term.course / "feedback" / sid / LAB / "submission_secret.txt").is_file()
+        assert (term.course / "autograded" / sid / LAB / "submission_secret.txt").is_file()
 
     # formgrader reads what course grade wrote
     server = Formgrader(term)
@@ -199,7 +206,7 @@ def test_a_term_with_nbgrader(tmp_path, capsys):
         assert subs["alice"]["score"] == auto_max and subs["bob"]["score"] == bob_score
         assert subs["alice"]["needs_manual_grade"] and not subs["carol"]["needs_manual_grade"]
         nbs = {n["student"]: n for n in server.get(f"/formgrader/api/submitted_notebooks/{LAB}/{LAB}")}
-        page = server.get(f"/formgrader/submission/{nbs['alice']['id']}", raw=True)
+        page = server.get(f"/formgrader/submissions/{nbs['alice']['id']}", raw=True)
         assert ANSWER in page and "your inputs" in page
         grades = {g["name"]: g for g in server.get(f"/formgrader/api/grades?submission_id={nbs['alice']['id']}")}
         assert grades[WRITTEN]["needs_manual_grade"] and grades[WRITTEN]["max_score"] == written_max
@@ -223,13 +230,17 @@ def test_a_term_with_nbgrader(tmp_path, capsys):
     stamps = {s: dt.datetime.fromisoformat(rows[s]["timestamp"]).replace(tzinfo=dt.timezone.utc) for s in rows}
     assert stamps["alice"] < stamps["carol"] < due < stamps["bob"]
 
-    # feedback, through the exchange, to each student
+    # feedback, through the exchange, to each student: nbgrader's pages from the autograded notebooks
     term.instructor("generate_feedback", LAB)
     term.instructor("release_feedback", LAB)
     for name in ("alice", "bob", "carol"):
         term.student(name, "fetch_feedback", LAB)
         pages = list((tmp_path / f"home-{name}" / LAB / "feedback").glob(f"*/{LAB}.html"))
-        assert pages, f"{name} fetched no feedback"
-        text = pages[-1].read_text(encoding="utf-8")
-        assert "your inputs" in text and "closed_loop" in text
-    print("\n".join(f"{cmd} -> rc {rc}: {out}" for cmd, rc, out in term.log))
+        assert len(pages) == 1, f"{name} fetched {pages}"
+        text = html.unescape(re.sub(r"<[^>]+>", "", pages[0].read_text(encoding="utf-8")))
+        assert "closed_loop_tf(): your inputs" in text and "def closed_loop_tf" in text
+        if name == "bob":
+            assert "not yet done" in text
+        if name == "alice":
+            assert ANSWER in text and "Right pole, say why it is slow." in text
+    (tmp_path / "term-log.txt").write_text("\n".join(f"$ {cmd}\n  rc {rc}: {out}" for cmd, rc, out in term.log))
