@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
+import stat
 from pathlib import Path
 
 __all__ = ["content_hash", "file_hash", "checks_version", "read_timestamp", "regrade_reason", "claim_out",
@@ -72,7 +74,12 @@ def file_hash(path, limit=None):
     digest = hashlib.sha256()
     remaining = None if limit is None else limit + 1
     try:
-        with open(path, "rb") as fh:
+        # never follow a link or block on a FIFO: the grader's own reading code refuses those too
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            os.close(fd)
+            return "not a regular file"
+        with os.fdopen(fd, "rb") as fh:
             while remaining is None or remaining > 0:
                 chunk = fh.read(1 << 20 if remaining is None else min(1 << 20, remaining))
                 if not chunk:
