@@ -4,9 +4,9 @@
 restored from the released notebook (a student cannot edit them away) and each test cell's
 output set to the messages of the checks it stands for, so formgrader shows a submission the
 way it shows one that ``nbgrader autograde`` wrote, and ``nbgrader generate_feedback`` works on
-it. ``feedback/<student>/<lab>/<lab>.html`` is the kit's own page, with the student's code beside
-each check, in the place where ``nbgrader release_feedback`` looks for it. Both folders get the
-submission's ``timestamp.txt`` and ``submission_secret.txt``, which nbgrader's exchange needs.
+it (its pages show the student's code with each test cell's checks under it). The autograded folder
+gets the submission's ``timestamp.txt`` and ``submission_secret.txt``, which nbgrader's exchange
+needs. :func:`render_feedback` is the kit's own one-page summary (``DIR/feedback/<id>.html``).
 
 Hidden checks never show their inputs or expected values: their messages are replaced by a
 statement of what kind of failure it was.
@@ -243,7 +243,7 @@ def render_feedback(result, submitted=None):
     ----------
     result : dict
     submitted : dict, optional
-        The submitted notebook: the student's code is shown beside the checks of each function.
+        The submitted notebook: each function's checks name the code cell that defines it.
 
     Returns
     -------
@@ -267,10 +267,11 @@ def render_feedback(result, submitted=None):
         of = sum(c.get("max_points", 0) for c in checks)
         parts.append(f"<h2>{e(', '.join(f + '()' for f in functions))}: {e(format(got, 'g'))} / {e(format(of, 'g'))}"
                      "</h2>")
-        for fn in functions:
-            if fn in sources:
-                n, src = sources[fn]
-                parts.append(f"<p>Your code (code cell {n}):</p><pre>{e(src)}</pre>")
+        # where the student's code is (the cell number Jupyter shows); the page never repeats code, so it
+        # can never carry solution code (nbgrader's generate_feedback shows the notebook itself)
+        where = [f"{fn}() is defined in code cell {sources[fn][0]}" for fn in functions if fn in sources]
+        if where:
+            parts.append(f"<p>{e('; '.join(where))} of your notebook.</p>")
         rows = "".join(
             f"<tr class=\"{'pass' if c.get('passed') else 'fail'}\"><td>{e(check_title(c))}</td>"
             f"<td>{e(format(c.get('points', 0), 'g'))}/{e(format(c.get('max_points', 0), 'g'))}</td>"

@@ -41,12 +41,12 @@ RELEASED = Node.wrap({"cells": [
 CELLS = [("test_poles", 3.0, ["poles"])]
 
 
-def test_feedback_page_hides_hidden_inputs_and_shows_the_students_code():
+def test_feedback_page_hides_hidden_inputs_and_points_to_the_students_code():
     page = outputs.render_feedback(RESULT, SUBMITTED)
     assert "7.3125" not in page and "-1.5" not in page
     assert "wrong result on inputs you do not see" in page
     assert "poles(): your inputs (second order)" in page and "test_poles_third_order" not in page
-    assert "return [1, 2]" in page and "code cell 1" in page
+    assert "poles() is defined in code cell 1" in page and "return [1, 2]" not in page
     assert "2 more points" in page  # the written answer is graded by hand
 
 
