@@ -109,7 +109,7 @@ def test_misnamed_notebook_is_reported(tmp_path):
 
 
 def test_unknown_lab_lists_the_labs(capsys, tmp_path):
-    from course.cli import main
+    from coursekit.cli import main
 
     assert main(["grade", "nolab", str(tmp_path), "--out", str(tmp_path / "o"), "--root", str(TOY)]) == 2
     assert "the labs are: toylab" in capsys.readouterr().out

@@ -142,7 +142,7 @@ class Formgrader:
 
 
 def _course_grade(term, capsys):
-    from course.cli import main
+    from coursekit.cli import main
 
     rc = main(["grade", LAB, str(term.course / "submitted"), "--out", str(term.course / "grades" / LAB),
                "--jobs", "2", "--quiet"])
