@@ -165,7 +165,7 @@ def tachometer_reduction(step=0):
             arrow(ax, [(kv[0], -1.2), (3.4, -1.2), (3.4, y - r2)])
             frame = (2.8, -2.0, 6.9, 2.6)                 # the inner loop
             x_out = integ[1]
-            ax.text(7.0, -1.2, "tachometer", ha="left", va="center", fontsize=8, color="0.3")
+            ax.text(6.3, -1.6, "tachometer", ha="center", va="top", fontsize=8, color="0.3")
         elif step == 1:
             inner = block(ax, 5.2, y, r"$\dfrac{A}{Js + B + A k_v}$", w=2.6, h=1.1)
             arrow(ax, [(1.3 + r, y), (inner[0], y)], "$e$")
