@@ -288,8 +288,12 @@ def loop_margins(num, den, delay=0.0, omega=None):
     phase = unwrapped_phase(response)
 
     def solve(f, i):
-        return math.exp(optimize.brentq(lambda x: f(math.exp(x)), math.log(omega[i]), math.log(omega[i + 1]),
-                                        xtol=1e-14, rtol=1e-13))
+        lo, hi = math.log(omega[i]), math.log(omega[i + 1])
+        f_lo, f_hi = f(omega[i]), f(omega[i + 1])
+        if f_lo == 0 or f_hi == 0 or (f_lo > 0) == (f_hi > 0):
+            # the crossing sits on a grid point (rounding may give its value either sign)
+            return float(omega[i] if abs(f_lo) <= abs(f_hi) else omega[i + 1])
+        return math.exp(optimize.brentq(lambda x: f(math.exp(x)), lo, hi, xtol=1e-14, rtol=1e-13))
 
     pms, dms, wgc = [], [], []
     for i in _bracket_crossings(omega, logmag):
