@@ -263,10 +263,14 @@ def _check_lead(student, case, label, simulate=True):
     expect_close(margins.phase_margin, pm_target, rtol=0.0, atol=1e-3,
                  what=f"phase margin of the compensated loop with its delay, in degrees, {label}", inputs=inputs,
                  hint="The lead must supply PM - 180 - (phase of L at wc), and the delay takes wc t0 of it.")
-    if not simulate:
-        return
-    # in the time domain: the delayed step settles, and the delay margin PM/wc is what the design promised
-    dm = math.radians(pm_target) / wc
+    if simulate:
+        _check_lead_in_time(num_l, den_l, case, label, inputs)
+
+
+def _check_lead_in_time(num_l, den_l, case, label, inputs):
+    """The compensated loop in the time domain: its delayed step settles, and its delay margin is PM/wc."""
+    wc, t0 = case["crossover"], case["delay"]
+    dm = math.radians(case["phase_margin"]) / wc
     t_final = 100.0 / wc
     t, y = fr.delayed_step_response(num_l, den_l, t0, t_final)
     expect_true(_step_settles(t, y), "the step response of the compensated loop with its delay did not settle "
