@@ -89,9 +89,9 @@ def loop_with_disturbance_and_noise(controller="C(s)", plant="P(s)", delay=True)
     _arrow(ax, [(xn, yb - 1.0), (xn, yb - r)], color="C0")
     ax.text(xn + 0.1, yb - 1.05, "sensor noise $n$", color="C0", fontsize=10, ha="left", va="bottom")
     _arrow(ax, [(xn - r, yb), (1.2, yb), (1.2, y0 - r)], "$y + n$", offset=(1.2, 0.05))
-    ax.text(x_end - 0.2, 3.85, r"$y = T\,r + S\,d - T\,n$" "\n"
+    ax.text(0.0, 3.85, r"$y = T\,r + S\,d - T\,n$" "\n"
             r"$L = C\,P$" + (r"$\,e^{-s t_0}$" if delay else "") + r",  $S = \frac{1}{1 + L}$,  $T = \frac{L}{1 + L}$",
-            ha="right", va="top", fontsize=10)
+            ha="left", va="top", fontsize=10)
     ax.set_xlim(-0.2, x_end + 0.2)
     ax.set_ylim(-0.7, 3.9)
     ax.axis("off")
