@@ -53,6 +53,12 @@ class Margins(NamedTuple):
         Frequency where ``|L| = 1``, at which the phase margin is read (rad/s; ``nan`` if none).
     delay_margin : float
         Smallest extra delay that puts the Nyquist curve through -1: ``PM/w_c`` over all crossovers (s).
+
+    Examples
+    --------
+    >>> m = Margins(2.0, 45.0, 1.0, 0.5, math.radians(45.0) / 0.5)
+    >>> m.phase_margin, round(m.delay_margin, 4)
+    (45.0, 1.5708)
     """
 
     gain_margin: float
