@@ -18,6 +18,8 @@ import json
 import re
 from pathlib import Path
 
+from course import nbcells
+
 __all__ = ["check_title", "public_message", "autograded_notebook", "written_answers", "render_feedback",
            "COPIED_FILES"]
 
@@ -100,11 +102,6 @@ def _lines(checks):
     return "\n".join(out)
 
 
-def _meta(cell):
-    meta = cell.get("metadata") or {}
-    return meta.get("nbgrader") or {}
-
-
 def written_answers(nb):
     """``{grade_id: text}`` of a notebook's manually graded cells (``grade`` and ``solution``).
 
@@ -119,10 +116,9 @@ def written_answers(nb):
     """
     out = {}
     for cell in nb.get("cells", []):
-        meta = _meta(cell)
-        if meta.get("grade") and meta.get("solution") and meta.get("grade_id"):
+        if nbcells.is_grade(cell) and nbcells.is_solution(cell) and nbcells.grade_id(cell):
             src = cell.get("source", "")
-            out[str(meta["grade_id"])] = "".join(src) if isinstance(src, list) else str(src)
+            out[str(nbcells.grade_id(cell))] = "".join(src) if isinstance(src, list) else str(src)
     return out
 
 
@@ -149,7 +145,7 @@ def autograded_notebook(submitted, released, result, cells):
 
     by_id = {}
     for cell in released.get("cells", []):
-        gid = _meta(cell).get("grade_id")
+        gid = nbcells.grade_id(cell)
         if gid:
             by_id[str(gid)] = cell
     spec = {gid: names for gid, _points, names in cells}
@@ -158,12 +154,10 @@ def autograded_notebook(submitted, released, result, cells):
     errors = {e.get("cell"): e.get("error") for e in result.get("cell_errors", []) if e.get("cell") is not None}
     out_cells, seen, count = [], set(), 0
     for index, cell in enumerate(submitted.get("cells", [])):
-        meta = _meta(cell)
-        gid = str(meta.get("grade_id")) if meta.get("grade_id") is not None else None
-        is_test = bool(meta.get("grade")) and not meta.get("solution")
+        gid = str(nbcells.grade_id(cell)) if nbcells.grade_id(cell) is not None else None
         if gid in seen:
             continue  # a duplicated grade cell: nbgrader refuses duplicates, the first one counts
-        if gid in by_id and (is_test or _meta(by_id[gid]).get("grade") and not _meta(by_id[gid]).get("solution")):
+        if gid in by_id and (nbcells.is_test(cell) or nbcells.is_test(by_id[gid])):
             cell = dict(by_id[gid])  # a test cell: the released version, whatever the student did to it
         if gid:
             seen.add(gid)

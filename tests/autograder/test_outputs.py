@@ -7,6 +7,7 @@ import stat
 import nbformat
 
 from autograder import batch, gradebook, lms, outputs, report
+from course import nbcells
 from autograder.runner import Node
 
 HIDDEN_INPUT = "den=[1.0, 7.3125, 12.5]"
@@ -53,7 +54,7 @@ def test_feedback_page_hides_hidden_inputs_and_points_to_the_students_code():
 def test_autograded_notebook_restores_test_cells_and_shows_check_messages():
     nb = nbformat.reads(outputs.autograded_notebook(SUBMITTED, RELEASED, RESULT, CELLS), as_version=4)
     nbformat.validate(nb)
-    test = [c for c in nb.cells if (c.metadata.get("nbgrader") or {}).get("grade_id") == "test_poles"][0]
+    test = [c for c in nb.cells if nbcells.grade_id(c) == "test_poles"][0]
     assert test.source.startswith('points = grade("poles")')  # the student's edit is undone
     text = test.outputs[0]["text"]
     assert "[passed] poles(): your inputs" in text and "[FAILED] poles(): hidden inputs" in text

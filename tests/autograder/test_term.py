@@ -24,6 +24,7 @@ import nbformat
 import pytest
 
 from autograder import release, synth
+from course import nbcells
 
 KIT = Path(__file__).resolve().parent.parent.parent
 BIN = Path(sys.executable).parent
@@ -92,7 +93,7 @@ class Term:
 def _answer(nb, text):
     nb = nbformat.reads(nbformat.writes(nb), as_version=4)
     for cell in nb.cells:
-        if (cell.metadata.get("nbgrader") or {}).get("grade_id") == WRITTEN:
+        if nbcells.grade_id(cell) == WRITTEN:
             cell.source = cell.source.replace("YOUR ANSWER HERE", text)
             return nb
     raise AssertionError(f"{LAB} has no written-answer cell {WRITTEN}")
