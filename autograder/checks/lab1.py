@@ -1,4 +1,24 @@
-"""Checks of lab 1, "Closed loop and the direct-drive arm": every expected value comes from course.models."""
+"""Checks of lab 1, "Closed loop and the direct-drive arm": every expected value comes from course.models.
+
+Input design (per graded function: the regions where the common mistakes show; drawn per student from
+the check's ``rng``, plus fixed edge cases every student gets):
+
+* ``closed_loop_tf``: loops with an integrator in G and a sensor gain k_s != 1 (forgetting H, putting it
+  in the numerator, positive feedback all change the answer), plus the unity-feedback case; compared at
+  s = 0 (DC gain) and at s = j w, with any common factor s^k of the returned numerator and denominator
+  cancelled first, so G/(1 + G H) built with python-control's operators (factors uncancelled, as the lab
+  asks) is compared by its values, not by its coefficients.
+* ``closed_loop_poles``: third-order loops; one hidden loop is drawn so that ordering by magnitude and
+  ordering by real part differ (a lightly damped pair and a real pole to its left).
+* ``arm_constants``: J far from 1 (forgetting to divide by J, floor division, A J instead of A/J show).
+* ``step_metrics``: responses whose final value is NOT 1 (scaled by c in [0.2, 0.6] or [1.5, 4]): a
+  student who assumes y_final = 1, or uses an absolute 0.02 band, is caught; under-, near-critically and
+  overdamped arms (overshoot 0); the time step is not 1.
+* ``classify_damping``: light and heavy damping, exact and rounded zeta = 1, and arms within 1e-5 to 1e-2
+  of zeta = 1 on both sides (a loose tolerance such as 1 % is caught).
+* ``gain_for_overshoot``: overshoots from 0.5 % to 90 % with J far from 1 (percent vs fraction, log10 vs
+  ln, K vs A = K J show), and the simulated overshoot of the student's gain.
+"""
 import math
 
 import control
@@ -42,8 +62,26 @@ def _arm(rng, zeta=None):
 
 
 def _evaluate(sys, s):
-    num, den = np.asarray(sys.num[0][0], dtype=float), np.asarray(sys.den[0][0], dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    """G(s) from its coefficients, a common factor s^k of numerator and denominator cancelled.
+
+    G/(1 + G H) built with python-control keeps the factor d_G (the lab says not to cancel); with an
+    integrator in G that factor vanishes at s = 0, so num/den taken literally reads 0/0 there. Only
+    exactly-zero trailing coefficients count (relative 1e-13), which a product with s leaves.
+    """
+    num = np.trim_zeros(np.atleast_1d(np.asarray(sys.num[0][0], dtype=float)), "f")
+    den = np.trim_zeros(np.atleast_1d(np.asarray(sys.den[0][0], dtype=float)), "f")
+
+    def trailing_zeros(c):
+        scale = np.max(np.abs(c)) if c.size else 0.0
+        k = 0
+        while k < c.size - 1 and abs(c[c.size - 1 - k]) <= 1e-13 * scale:
+            k += 1
+        return k
+
+    k = min(trailing_zeros(num), trailing_zeros(den)) if num.size and den.size else 0
+    if k:
+        num, den = num[:-k], den[:-k]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         return np.polyval(num, s) / np.polyval(den, s)
 
 
@@ -106,10 +144,22 @@ def test_closed_loop_poles_public(student, rng):
     _check_poles(student, _loop(rng))
 
 
+def _loop_with_crossed_orders(rng, tries=60):
+    """A loop whose poles sort differently by magnitude than by real part (about one draw in four)."""
+    for _ in range(tries):
+        loop = _loop(rng)
+        p = cl.closed_loop_poles((loop["num_G"], loop["den_G"]), (loop["num_H"], loop["den_H"]))
+        if not np.allclose(p[np.argsort(-p.real)].real, p[np.argsort(np.abs(p))].real):
+            return loop
+    # a fixed loop with that property: a lightly damped pair right of a real pole of smaller magnitude
+    return {"num_G": [4.58, 17.5414], "den_G": [1.0, 1.72, 0.0], "num_H": [0.97], "den_H": [0.48, 1.0]}
+
+
 @check("closed_loop_poles", points=2, hidden=True)
 def test_closed_loop_poles_hidden(student, rng):
     for _ in range(3):
         _check_poles(student, _loop(rng))
+    _check_poles(student, _loop_with_crossed_orders(rng))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -140,42 +190,52 @@ def test_arm_constants_hidden(student, rng):
 # C. step metrics measured on a sampled response
 # ---------------------------------------------------------------------------------------------
 
-def _check_metrics(student, arm, n=4001):
+def _check_metrics(student, arm, scale=1.0, n=4001):
+    """Measure the arm's step response scaled by ``scale`` (its final value), as the student must."""
     model = DirectDriveArm(**arm)
     t, y = model.step_response(n=n)
+    y = scale * y
     dt = float(t[1] - t[0])
     got = student.call("step_metrics", t, y)
-    inputs = {"t": f"{n} samples from 0 to {t[-1]:.4g} s", "y": f"step response of the arm A={arm['A']:.4g}, "
-              f"J={arm['J']:.4g}, B={arm['B']:.4g}"}
+    inputs = {"t": f"{n} samples from 0 to {t[-1]:.4g} s", "y": f"{scale:.4g} x the step response of the arm "
+              f"A={arm['A']:.4g}, J={arm['J']:.4g}, B={arm['B']:.4g} (final value {y[-1]:.4g})"}
     if not isinstance(got, dict):
         fail(f"expected a dict with keys 'rise_time', 'overshoot', 'settling_time', got {type(got).__name__}",
              what="step metrics", inputs=inputs)
     missing = {"rise_time", "overshoot", "settling_time"} - set(got)
     if missing:
         fail(f"the dict lacks the key(s) {sorted(missing)}", what="step metrics", inputs=inputs)
-    expected = reference_step_metrics(t, y)
+    expected = reference_step_metrics(t, y)     # final value = the last sample, as the lab says
+    final = "the last sample, y[-1]" if scale == 1.0 else "the last sample y[-1], which is not 1 here"
     # a student may pick the nearest sample instead of interpolating: allow two samples of slack
     expect_close(got["rise_time"], expected.rise_time, rtol=0, atol=2 * dt, what="rise time (10 % to 90 %) in s",
                  inputs=inputs, hint="Rise time runs from the first time y reaches 10 % of the final value to "
-                                      "the first time it reaches 90 %.")
+                                      f"the first time it reaches 90 %; the final value is {final}.")
     expect_close(got["overshoot"], expected.overshoot, rtol=1e-3, atol=0.05,
                  what="overshoot in percent of the final value", inputs=inputs,
-                 hint="100 (max y - y_final) / y_final, and 0 when y never exceeds y_final.")
+                 hint=f"100 (max y - y_final) / y_final, and 0 when y never exceeds y_final = {final}.")
     expect_close(got["settling_time"], expected.settling_time, rtol=0, atol=2 * dt,
                  what="settling time (2 % band) in s", inputs=inputs,
-                 hint="The last time the response is outside 2 % of the final value, not the first time it enters.")
+                 hint="The last time the response is outside 2 % of the final value (a band relative to "
+                      f"y_final = {final}), not the first time it enters.")
+
+
+def _scale(rng, low, high):
+    return round(float(rng.uniform(low, high)), 3)
 
 
 @check("step_metrics", points=2)
 def test_step_metrics_public(student, rng):
     _check_metrics(student, _arm(rng, zeta=float(rng.uniform(0.2, 0.6))))
+    _check_metrics(student, _arm(rng, zeta=float(rng.uniform(0.3, 0.7))), scale=_scale(rng, 1.5, 4.0))
 
 
 @check("step_metrics", points=3, hidden=True)
 def test_step_metrics_hidden(student, rng):
-    _check_metrics(student, _arm(rng, zeta=float(rng.uniform(0.1, 0.3))))
+    _check_metrics(student, _arm(rng, zeta=float(rng.uniform(0.1, 0.3))), scale=_scale(rng, 0.2, 0.6))
     _check_metrics(student, _arm(rng, zeta=float(rng.uniform(0.6, 0.9))))
-    _check_metrics(student, _arm(rng, zeta=float(rng.uniform(1.3, 2.5))))
+    _check_metrics(student, _arm(rng, zeta=float(rng.uniform(1.3, 2.5))), scale=_scale(rng, 1.5, 4.0))
+    _check_metrics(student, _arm(rng, zeta=float(rng.uniform(0.97, 1.03))), scale=_scale(rng, 0.2, 0.6))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -203,6 +263,10 @@ def test_classify_hidden(student, rng):
     _check_classify(student, _arm(rng, zeta=float(rng.uniform(1.05, 1.2))), "hidden arm 2, near critical damping")
     _check_classify(student, _arm(rng, zeta=1.0), "hidden arm 3, near critical damping")
     _check_classify(student, _arm(rng, zeta=1.0 + 3e-9), "hidden arm 4, near critical damping")
+    # within 1e-5 .. 1e-2 of zeta = 1 on both sides: a loose tolerance (such as 1 %) calls these critical
+    for i, side in enumerate((-1.0, 1.0)):
+        u = float(10 ** rng.uniform(-5, -2))
+        _check_classify(student, _arm(rng, zeta=1.0 + side * u), f"hidden arm {5 + i}, near critical damping")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -238,3 +302,5 @@ def test_gain_hidden(student, rng):
         _check_gain(student, *_gain_inputs(rng))
     J, B, _ = _gain_inputs(rng)
     _check_gain(student, J, B, round(float(rng.uniform(60.0, 90.0)), 1))   # light damping: zeta < 0.2
+    J, B, _ = _gain_inputs(rng)
+    _check_gain(student, J, B, round(float(rng.uniform(0.5, 2.0)), 2))     # heavy damping: zeta near 0.8

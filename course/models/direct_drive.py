@@ -6,8 +6,11 @@ operator form ``(J D^2 + B D) th = A e``, so the forward path is ``G = K / (D (D
 ``K = A/J`` and ``a = B/J``, and with unity feedback the loop is ``K / (D (D + a) + K)``: a second-
 order system with natural frequency ``sqrt(K)`` and damping ratio ``a / (2 sqrt(K))``.
 
-The step metrics here are *measured* on a simulated response (so they hold for any response, not
-only the ideal second-order one); the textbook formulas live in the test-suite as a cross-check.
+The step metrics here are *measured* on a sampled response (so they hold for any response, not
+only the ideal second-order one); the textbook metric formulas live in the test-suite as a
+cross-check. The response itself is the exact solution of the second-order loop, evaluated on the
+whole time grid at once (a grader computes it for every student, and python-control's simulation
+costs about 0.1 s a call); the tests compare it with ``control.step_response``.
 """
 from __future__ import annotations
 
@@ -367,15 +370,29 @@ class DirectDriveArm:
             return "critically damped"
         return "underdamped" if zeta < 1.0 else "overdamped"
 
+    def _slowest_decay(self):
+        """Decay rate (1/s) of the slowest closed-loop mode, from the roots of s^2 + a s + K."""
+        sigma, q = self.a / 2.0, self.K - (self.a / 2.0) ** 2
+        if q >= 0:
+            return sigma
+        # the slower real root, written without the cancellation of sigma - sqrt(sigma^2 - K)
+        return self.K / (sigma + math.sqrt(-q))
+
     def _horizon(self):
         # Long enough for the slowest mode to decay well inside 2 %: e^-12 ~ 6e-6 of its start.
-        slowest = -float(np.max(self.poles().real))
+        slowest = self._slowest_decay()
         if slowest <= 0:
             raise ValueError("an undamped arm (B = 0) never settles; step metrics are undefined")
         return 12.0 / slowest
 
     def step_response(self, t_final=None, n=20001):
-        """Simulate the closed-loop response to a unit step of the reference.
+        """Return the closed-loop response to a unit step of the reference on ``n`` equally spaced samples.
+
+        The response of ``K / (s^2 + a s + K)`` is evaluated in closed form,
+        ``1 - exp(-sigma t) (C(t) + sigma S(t))`` with ``sigma = a/2`` and, for ``q = K - sigma^2``,
+        ``C = cos(sqrt(q) t)``, ``S = sin(sqrt(q) t)/sqrt(q)`` (underdamped), their hyperbolic
+        counterparts (overdamped) or ``C = 1``, ``S = t`` (critical); these are continuous in ``q``,
+        so loops within rounding of critical damping are computed as accurately as any other.
 
         Parameters
         ----------
@@ -396,11 +413,27 @@ class DirectDriveArm:
         0.9995
         """
         t_final = self._horizon() if t_final is None else float(t_final)
-        response = control.step_response(self.closed_loop(), timepts=np.linspace(0.0, t_final, int(n)))
-        return response.time, np.squeeze(response.outputs)
+        t = np.linspace(0.0, t_final, int(n))
+        K, sigma = self.K, self.a / 2.0
+        q = K - sigma**2
+        if q > 0:
+            w = math.sqrt(q)
+            y = 1.0 - np.exp(-sigma * t) * (np.cos(w * t) + sigma * np.sin(w * t) / w)
+        elif q == 0:
+            y = 1.0 - np.exp(-sigma * t) * (1.0 + sigma * t)
+        else:
+            r = math.sqrt(-q)
+            if r * t_final < 1.0:
+                # near critical damping: sinh(r t)/r keeps its precision, and sigma t cannot overflow here
+                y = 1.0 - np.exp(-sigma * t) * (np.cosh(r * t) + sigma * np.sinh(r * t) / r)
+            else:
+                # two real modes, each exponent negative (no overflow however heavy the damping)
+                slow, fast = np.exp(-K / (sigma + r) * t), np.exp(-(sigma + r) * t)
+                y = 1.0 - ((slow + fast) / 2.0 + sigma * (slow - fast) / (2.0 * r))
+        return t, y
 
     def step_metrics(self, n=20001):
-        """Measure rise time (10-90 %), overshoot (%) and 2 % settling time on a simulated step response.
+        """Measure rise time (10-90 %), overshoot (%) and 2 % settling time on the sampled step response.
 
         The response comes from :meth:`step_response` on ``n`` samples; the final value is the
         loop's DC gain (1: the integrator in ``G`` removes the steady-state error).
@@ -421,7 +454,7 @@ class DirectDriveArm:
         16.3
         """
         t, y = self.step_response(n=n)
-        return step_metrics(t, y, final_value=float(control.dcgain(self.closed_loop())))
+        return step_metrics(t, y, final_value=1.0)  # K / (0 + 0 + K): the DC gain of the loop is exactly 1
 
     def gain_for_overshoot(self, overshoot):
         """Return the amplifier gain ``A`` that gives a step overshoot of ``overshoot`` percent.

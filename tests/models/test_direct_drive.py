@@ -83,6 +83,18 @@ def test_simulated_response_matches_closed_form(K, a):
     np.testing.assert_allclose(y, analytic_step(K, a)(t), atol=1e-6)
 
 
+@pytest.mark.parametrize("zeta", [0.05, 0.5, 1.0 - 1e-7, 1.0, 1.0 + 1e-9, 1.0 + 1e-4, 1.3, 3.0, 8.0])
+def test_step_response_matches_python_control_simulation(zeta):
+    # the closed form against python-control's simulation of the same loop (an independent method),
+    # including loops within rounding of critical damping and very heavy damping
+    K = 3.7
+    arm = DirectDriveArm.from_K_a(K, 2 * zeta * math.sqrt(K), J=0.03)
+    t, y = arm.step_response(n=2001)
+    simulated = control.step_response(arm.closed_loop(), timepts=t).outputs
+    np.testing.assert_allclose(y, np.squeeze(simulated), atol=1e-9)
+    assert np.all(np.isfinite(y))
+
+
 @pytest.mark.parametrize("K,a", CASES)
 def test_measured_metrics_match_closed_form(K, a):
     arm = DirectDriveArm.from_K_a(K, a)
