@@ -1,4 +1,19 @@
-"""Checks of lab 4, "DC motor and gearbox": every expected value comes from course.models."""
+"""Checks of lab 4, "DC motor and gearbox": every expected value comes from course.models.
+
+Input design (drawn per student from the check's ``rng``, plus fixed edge cases every student gets):
+
+* ``motor_transfer_functions``: small motors with friction large enough to matter (R B / Kt^2 from 5 % to
+  50 %), with and without inductance; the L = 0 motors have poles up to 1e5 rad/s, so every test is
+  scale-free (the integrator of position_tf is tested by w |G(j w)| -> the speed DC gain as w -> 0, not
+  by a threshold in absolute units); frequencies span the motor's own poles.
+* ``torque_constant_from_power_balance``: the expression at random positive values of I, omega, R, K_b.
+* ``stall_torque``/``no_load_speed``: voltages from 3 to 48 V (not the notebook's 24 V), B = 0 edge case.
+* gearbox functions: reductions 5:1 to 200:1, the notes' 100:1, and a speed-up (eta > 1) that a formula
+  written with the reduction n = 1/eta gets wrong.
+* ``load_acceleration``/``best_gear_ratio``: load/rotor inertia ratios 10 to 1e5, plus fixed cases with the
+  optimum far outside a plausible search bracket: a 1e8 ratio (eta* = 1e-4, a 10000:1 box) and a load
+  lighter than the rotor (eta* > 1, a speed-up).
+"""
 
 import control
 import numpy as np
@@ -85,12 +100,18 @@ def _check_motor_tfs(student, constants, hidden=False):
     expect_close(_evaluate(speed, s), motor.speed_tf()(s), rtol=1e-6, atol=0,
                  what=f"speed_tf evaluated {at}", inputs=inputs,
                  hint="Eliminate I between V = (L s + R) I + Kb W and (J s + B) W = Kt I, with Kb = Kt.")
-    low = _evaluate(position, 1j * 1e-6 * min(w))
-    expect_true(np.isfinite(low) and abs(low) > 1e3 * abs(float(motor.speed_tf().dcgain())),
-                "the angle must integrate the speed, so position_tf needs a pole at s = 0 "
-                f"(its gain grows without bound as s -> 0); yours has |G(j w)| = {abs(low):.4g} at w = "
-                f"{1e-6 * min(w):.3g} rad/s", what="voltage-to-position transfer function",
-                inputs=inputs)
+    # scale-free test of the integrator: w |G(j w)| tends to the speed DC gain as w -> 0, whatever the
+    # units (an L = 0 motor may have its pole above 1e4 rad/s, so no absolute threshold would be fair)
+    w_low = 1e-6 * min(w)
+    low = _evaluate(position, 1j * w_low)
+    speed_dc = abs(float(motor.speed_tf().dcgain()))
+    integrated = w_low * abs(low) if np.isfinite(low) else np.inf
+    expect_true(np.isfinite(integrated) and abs(integrated - speed_dc) <= 1e-4 * speed_dc,
+                "the angle must integrate the speed, so position_tf = speed_tf / s: at low frequency "
+                "w |position_tf(j w)| must tend to the steady-state speed per volt; "
+                f"yours gives w |G(j w)| = {integrated:.4g} at w = {w_low:.3g} rad/s"
+                + ("" if hidden else f" (speed per volt: {speed_dc:.4g})"),
+                what="voltage-to-position transfer function", inputs=inputs)
     expect_close(_evaluate(position, s), motor.position_tf()(s), rtol=1e-6, atol=0,
                  what=f"position_tf evaluated {at}", inputs=inputs,
                  hint="Theta(s) = W(s) / s.")
@@ -224,6 +245,8 @@ def _check_gear(student, rng, function, cases):
         motor, load, eta = _gear_inputs(rng)
         if i == cases - 1 and cases > 1:
             eta = gearbox.eta_from_reduction(100)          # the notes' 100:1 reduction
+        elif i == cases - 2 and cases > 2:
+            eta = round(float(rng.uniform(1.5, 4.0)), 3)   # a speed-up: eta > 1
         names = (f"{kind}_motor", f"{kind}_load", "eta")
         inputs = dict(zip(names, (motor, load, eta)))
         got = student.call(function, motor, load, eta)
@@ -275,9 +298,10 @@ def test_backdrive_damping_hidden(student, rng):
 # load acceleration and the best ratio
 # ---------------------------------------------------------------------------------------------
 
-def _check_acceleration(student, rng):
+def _check_acceleration(student, rng, eta=None):
     tau = float(rng.uniform(0.01, 1.0))
-    J_M, J_L, eta = _gear_inputs(rng)
+    J_M, J_L, drawn = _gear_inputs(rng)
+    eta = drawn if eta is None else eta
     inputs = {"tau_motor": tau, "J_motor": J_M, "J_load": J_L, "eta": eta}
     got = student.call("load_acceleration", tau, J_M, J_L, eta)
     expect_close(got, gearbox.load_acceleration(tau, J_M, J_L, eta), rtol=1e-9,
@@ -294,10 +318,13 @@ def test_load_acceleration_public(student, rng):
 def test_load_acceleration_hidden(student, rng):
     for _ in range(3):
         _check_acceleration(student, rng)
+    _check_acceleration(student, rng, eta=round(float(rng.uniform(1.5, 4.0)), 3))    # a speed-up
 
 
-def _check_best_ratio(student, rng):
+def _check_best_ratio(student, rng, inertia_ratio=None):
     J_M, J_L, _ = _gear_inputs(rng)
+    if inertia_ratio is not None:
+        J_L = J_M * inertia_ratio
     inputs = {"J_motor": J_M, "J_load": J_L}
     got = student.call("best_gear_ratio", J_M, J_L)
     expected = gearbox.optimal_ratio(J_M, J_L)
@@ -323,3 +350,6 @@ def test_best_gear_ratio_public(student, rng):
 def test_best_gear_ratio_hidden(student, rng):
     for _ in range(3):
         _check_best_ratio(student, rng)
+    # the optimum far outside a plausible search bracket: a 10000:1 box, and a speed-up for a light load
+    _check_best_ratio(student, rng, inertia_ratio=float(10 ** rng.uniform(7.5, 8.5)))
+    _check_best_ratio(student, rng, inertia_ratio=float(rng.uniform(0.05, 0.5)))
