@@ -1,11 +1,13 @@
-"""Benchmark: ``course grade`` against real ``nbgrader autograde`` on the same 40 submissions.
+"""Benchmark: ``course grade`` against real ``nbgrader autograde`` on the same 40 submissions per lab.
 
 The submissions are made from a released lab (correct, partly correct, wrong = one mutant,
 broken = a syntax error and a failing cell). Both graders grade all of them in this run; the
-scores must agree submission by submission. Prints seconds per submission for each and, as the
-last line, ``speedup_vs_nbgrader: X``.
+scores must agree submission by submission. Prints seconds per submission for each, the peak
+memory (PSS summed over every process of a ``course grade`` run: grader, workers, zygote and
+sandboxed children), and, as the last line, ``speedup_vs_nbgrader: X``. With ``--lab all`` (or
+several labs) it prints one row per lab and X is the smallest ratio over the labs.
 
-    MPLBACKEND=Agg .venv/bin/python benchmarks/grading.py [--lab LAB] [-n 40] [--jobs 2] [--no-bwrap]
+    MPLBACKEND=Agg .venv/bin/python benchmarks/grading.py [--lab LAB [LAB ...] | --lab all] [-n 40] [--jobs 2]
 """
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -67,49 +70,100 @@ def run_nbgrader(root, lab, nb_name, subs, work):
     return scores, seconds
 
 
+def _descendants(pid):
+    """``pid`` and every process below it (from /proc/<pid>/task/<tid>/children)."""
+    out, todo = [], [pid]
+    while todo:
+        p = todo.pop()
+        out.append(p)
+        try:
+            tasks = os.listdir(f"/proc/{p}/task")
+        except OSError:
+            continue
+        for tid in tasks:
+            try:
+                with open(f"/proc/{p}/task/{tid}/children") as fh:
+                    todo.extend(int(c) for c in fh.read().split())
+            except (OSError, ValueError):
+                pass
+    return out
+
+
+def _pss_kib(pid):
+    try:
+        with open(f"/proc/{pid}/smaps_rollup") as fh:
+            for line in fh:
+                if line.startswith("Pss:"):
+                    return int(line.split()[1])
+    except (OSError, ValueError, IndexError):
+        return None
+    return None
+
+
+class PeakPss:
+    """Sample the summed PSS of this process and all its descendants every ``interval`` s; keep the peak."""
+
+    def __init__(self, interval=0.1):
+        self.interval, self.peak_kib, self.processes, self.unreadable = interval, 0, 0, 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self):
+        while not self._stop.is_set():
+            values = [_pss_kib(p) for p in _descendants(os.getpid())]
+            readable = [v for v in values if v is not None]
+            if sum(readable) > self.peak_kib:
+                self.peak_kib, self.processes = sum(readable), len(readable)
+            self.unreadable = max(self.unreadable, len(values) - len(readable))
+            self._stop.wait(self.interval)
+
+    def __enter__(self):
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._thread.join()
+
+    @property
+    def peak_mb(self):
+        return self.peak_kib / 1024.0
+
+
 def run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, tag):
     folder = work / f"submitted-{tag}"
     for sid, _kind, data in subs:
         (folder / sid / lab).mkdir(parents=True)
         (folder / sid / lab / nb_name).write_bytes(data)
     t0 = time.perf_counter()
-    summary = batch.grade_batch(lab, folder, work / f"course-grade-{tag}", root=root, jobs=jobs, limits=Limits(),
-                                use_bwrap=use_bwrap, progress=False, log=lambda *a: None)
+    with PeakPss() as memory:
+        summary = batch.grade_batch(lab, folder, work / f"course-grade-{tag}", root=root, jobs=jobs, limits=Limits(),
+                                    use_bwrap=use_bwrap, progress=False, log=lambda *a: None)
     seconds = time.perf_counter() - t0
     res = summary["results"]
-    return {sid: r["score"] for sid, r in res.items()}, seconds, {r["sandbox"] for r in res.values()}
+    return {sid: r["score"] for sid, r in res.items()}, seconds, {r["sandbox"] for r in res.values()}, memory
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--lab", default=None)
-    parser.add_argument("--root", type=Path, default=None)
-    parser.add_argument("-n", type=int, default=40, help="number of submissions")
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
-    parser.add_argument("--no-bwrap", action="store_true")
-    args = parser.parse_args(argv)
-    root, lab = (args.root.resolve(), args.lab) if args.root else (pick_lab(ROOT) if not args.lab else (ROOT, args.lab))
-    released, _solution = synth.load_lab(root, lab)
+def bench_lab(root, lab, n, jobs, use_bwrap):
+    """Grade ``n`` synthetic submissions of ``lab`` with both graders; return a result row (dict)."""
     nb_name = next(iter(sorted((root / "labs" / lab).glob("*.ipynb")))).name
-    subs = synth.standard_variants(root, lab, args.n)
-    use_bwrap = False if args.no_bwrap else None
-    print(f"lab {lab} ({root}), {len(subs)} submissions, {args.jobs} jobs, bwrap: "
-          f"{'yes' if (bwrap_path() and not args.no_bwrap) else 'no'}", flush=True)
+    subs = synth.standard_variants(root, lab, n)
+    print(f"lab {lab} ({root}), {len(subs)} submissions, {jobs} jobs, bwrap: "
+          f"{'yes' if (bwrap_path() and use_bwrap is not False) else 'no'}", flush=True)
     with tempfile.TemporaryDirectory(prefix="grading-bench-") as tmp:
         work = Path(tmp)
         # course grade runs before and after nbgrader and the two times are averaged, so a change in
         # the machine's load during the run (shared CI machines) does not favour either grader
-        ours, t_before, sandboxes = run_course_grade(root, lab, nb_name, subs, work, args.jobs, use_bwrap, "before")
-        print(f"course grade (1)  : {t_before:7.1f} s total, {t_before / len(subs):6.3f} s/submission "
-              f"(sandbox: {', '.join(sorted(sandboxes))})", flush=True)
+        ours, t_before, sandboxes, mem1 = run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, "before")
+        print(f"  course grade (1)  : {t_before:7.1f} s total, {t_before / len(subs):6.3f} s/submission "
+              f"(sandbox: {', '.join(sorted(sandboxes))}), peak PSS {mem1.peak_mb:.0f} MB "
+              f"over {mem1.processes} processes", flush=True)
         theirs, t_theirs = run_nbgrader(root, lab, nb_name, subs, work)
-        print(f"nbgrader autograde: {t_theirs:7.1f} s total, {t_theirs / len(subs):6.3f} s/submission", flush=True)
-        again, t_after, _ = run_course_grade(root, lab, nb_name, subs, work, args.jobs, use_bwrap, "after")
-        print(f"course grade (2)  : {t_after:7.1f} s total, {t_after / len(subs):6.3f} s/submission", flush=True)
-        if again != ours:
-            print("course grade gave different scores in its two runs")
-        t_ours = (t_before + t_after) / 2
-        print(f"course grade      : {t_ours / len(subs):6.3f} s/submission (mean of both runs)")
+        print(f"  nbgrader autograde: {t_theirs:7.1f} s total, {t_theirs / len(subs):6.3f} s/submission", flush=True)
+        again, t_after, _, mem2 = run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, "after")
+        print(f"  course grade (2)  : {t_after:7.1f} s total, {t_after / len(subs):6.3f} s/submission, "
+              f"peak PSS {mem2.peak_mb:.0f} MB", flush=True)
+    t_ours = (t_before + t_after) / 2
     disagree = []
     kinds = {}
     for sid, kind, _ in subs:
@@ -118,14 +172,48 @@ def main(argv=None):
         if a is None or b is None or abs(a - b) > 1e-6:
             disagree.append((sid, a, b))
     for kind, scores in kinds.items():
-        print(f"  {kind:8s}: scores {sorted(set(scores))}")
+        print(f"    {kind:8s}: scores {sorted(set(scores))}")
+    if again != ours:
+        print("  course grade gave different scores in its two runs")
     if disagree:
-        print(f"scores DISAGREE on {len(disagree)} submissions: " + "; ".join(f"{s}: course {a} vs nbgrader {b}"
-                                                                    for s, a, b in disagree[:10]))
+        print(f"  scores DISAGREE on {len(disagree)} submissions: " + "; ".join(
+            f"{s}: course {a} vs nbgrader {b}" for s, a, b in disagree[:10]))
+    return {"lab": lab, "n": len(subs), "nbgrader": t_theirs / len(subs), "course": t_ours / len(subs),
+            "ratio": t_theirs / t_ours, "agree": not disagree and again == ours,
+            "peak_mb": max(mem1.peak_mb, mem2.peak_mb), "unreadable": max(mem1.unreadable, mem2.unreadable)}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--lab", nargs="*", default=None, help="lab(s), or 'all' for every lab with mutants")
+    parser.add_argument("--root", type=Path, default=None)
+    parser.add_argument("-n", type=int, default=40, help="number of submissions per lab")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    parser.add_argument("--no-bwrap", action="store_true")
+    args = parser.parse_args(argv)
+    root = args.root.resolve() if args.root else ROOT
+    if not args.lab:
+        root, labs = pick_lab(root)[0], [pick_lab(root)[1]]
+    elif args.lab == ["all"]:
+        labs = [lab for lab in release.lab_names(root) if (root / "labs" / lab).is_dir()
+                and (root / "autograder" / "checks" / f"{lab}.py").is_file()
+                and any((root / "autograder" / "mutants" / lab).glob("*.py"))]
     else:
-        print(f"scores agree on all {len(subs)} submissions")
-    print(f"speedup_vs_nbgrader: {t_theirs / t_ours:.1f}")
-    return 1 if disagree or again != ours else 0
+        labs = args.lab
+    use_bwrap = False if args.no_bwrap else None
+    rows = [bench_lab(root, lab, args.n, args.jobs, use_bwrap) for lab in labs]
+    print(f"load average: {open('/proc/loadavg').read().strip()}")
+    print(f"{'lab':8s} {'subs':>4s} {'nbgrader s/sub':>14s} {'course s/sub':>12s} {'ratio':>6s} "
+          f"{'scores':>8s} {'peak PSS MB':>11s}")
+    for r in rows:
+        print(f"{r['lab']:8s} {r['n']:4d} {r['nbgrader']:14.3f} {r['course']:12.3f} {r['ratio']:6.1f} "
+              f"{'agree' if r['agree'] else 'DIFFER':>8s} {r['peak_mb']:11.0f}")
+    if any(r["unreadable"] for r in rows):
+        print(f"(up to {max(r['unreadable'] for r in rows)} processes' PSS could not be read (another uid inside "
+              "the sandbox) and are not counted)")
+    print(f"peak_pss_mb: {max(r['peak_mb'] for r in rows):.0f}")
+    print(f"speedup_vs_nbgrader: {min(r['ratio'] for r in rows):.1f}")
+    return 0 if all(r["agree"] for r in rows) else 1
 
 
 if __name__ == "__main__":

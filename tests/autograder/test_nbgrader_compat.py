@@ -22,6 +22,7 @@ def test_nbgrader_autograde_agrees_with_course_grade(tmp_path):
     bench = _bench()
     subs = [s for s in synth.standard_variants(TOY, "toylab", 4)]
     theirs, _ = bench.run_nbgrader(TOY, "toylab", "toylab.ipynb", subs, tmp_path)
-    ours, _, _ = bench.run_course_grade(TOY, "toylab", "toylab.ipynb", subs, tmp_path, 2, None, "t")
+    ours, _, _, memory = bench.run_course_grade(TOY, "toylab", "toylab.ipynb", subs, tmp_path, 2, None, "t")
     assert theirs == ours
     assert sorted(ours.values()) == [3.0, 3.0, 3.0, 6.0]  # broken, partial, wrong (a mutant), correct
+    assert memory.peak_mb > 0  # the grader process at least was measured
