@@ -2,8 +2,25 @@
 
 Students return sympy expressions; they are compared by value at sample points (of s or of t),
 so any algebraically equal form passes and the symbols only need the right names.
+
+The expected values are computed without sympy's transforms (which cost about 0.3 s a call and are
+what a student calls too): forward transforms from the table in closed form, inverse transforms
+numerically as the impulse response c^T e^{A t} b of a state-space realisation, partial fractions by
+a linear solve, initial and final values in closed form per case. ``tests/autograder/
+test_check_references.py`` compares each with course.models.laplace.
+
+Input design (drawn per student, plus fixed cases every student gets):
+
+* ``transform``: the six table shapes with random parameters and a factor c != 1, plus the notes' example.
+* ``inverse``: repeated poles in every hidden draw, a pole at 0, complex pairs.
+* ``residues``: double and triple poles, a pole at 0 among the candidates, leading coefficient != 1.
+* ``arm_step_transform``/``arm_step_response``: under-, critically (a^2 = 4 K exactly) and overdamped
+  arms with final value 1, and the notes' example.
+* ``initial_final_values``: final values that are not 1 (c z / (p q)), zero, none because of an
+  oscillation (poles on the imaginary axis), a growing mode, and a double pole at s = 0.
 """
 import numpy as np
+import scipy.linalg
 import sympy
 
 from autograder.framework import WrongType, check, expect_close, expect_equal, fail
@@ -38,8 +55,32 @@ def _values(expr, name, points, what, inputs):
     return np.array(out)
 
 
+def _numeric_inverse(F, times):
+    """f(t) of a strictly proper rational F(s) at ``times``: the impulse response c^T e^{A t} b.
+
+    A controllable canonical realisation of F and scipy's matrix exponential: an independent method
+    (no partial fractions, no sympy transform), exact to rounding for repeated poles too.
+    """
+    num, den = sympy.fraction(sympy.cancel(sympy.together(F)))
+    n = np.array([float(c) for c in sympy.Poly(num, s).all_coeffs()])
+    d = np.array([float(c) for c in sympy.Poly(den, s).all_coeffs()])
+    n, d = n / d[0], d / d[0]
+    order = d.size - 1
+    if n.size > order:
+        raise ValueError(f"expected a strictly proper F(s), got {F}")
+    A = np.zeros((order, order))
+    A[0, :] = -d[1:]
+    A[1:, :-1] = np.eye(order - 1)
+    c = np.concatenate([np.zeros(order - n.size), n])
+    return np.array([c @ scipy.linalg.expm(A * float(x))[:, 0] for x in times])
+
+
 def _expect_same_function(got, expected, name, points, what, inputs, hint=None):
-    exp_values = _values(expected, name, points, what, inputs)
+    """Compare ``got`` at ``points`` with ``expected`` (an expression, or its values at the points)."""
+    if isinstance(expected, np.ndarray):
+        exp_values = expected.astype(complex)
+    else:
+        exp_values = _values(expected, name, points, what, inputs)
     got_values = _values(got, name, points, what, inputs)
     shown = ", ".join(f"{p:g}" if isinstance(p, float) else str(p) for p in points)
     expect_close(got_values, exp_values, rtol=1e-7, atol=1e-10,
@@ -55,24 +96,27 @@ def _rational(rng, low, high, denominator=4):
 # ---------------------------------------------------------------------------------------------
 
 def _time_function(rng):
-    """A table function with random parameters, times a random factor; returns (f, abscissa)."""
+    """A table function with random parameters, times a random factor; returns (f, abscissa, F).
+
+    F is the transform written from the table (not computed by sympy).
+    """
     a = _rational(rng, 1, 3)
     w = int(rng.integers(1, 5))
     n = int(rng.integers(2, 5))
     c = int(rng.integers(2, 6))
     kind = int(rng.integers(0, 6))
-    f, sigma = [
-        (c * sympy.exp(-a * t), -a),
-        (c * t**n, 0),
-        (c * sympy.exp(-a * t) * sympy.cos(w * t), -a),
-        (c * t ** (n - 1) * sympy.exp(-a * t), -a),
-        (c * sympy.sinh(a * t), a),
-        (c * sympy.sin(w * t) + t, 0),
+    f, sigma, F = [
+        (c * sympy.exp(-a * t), -a, c / (s + a)),
+        (c * t**n, 0, c * sympy.factorial(n) / s ** (n + 1)),
+        (c * sympy.exp(-a * t) * sympy.cos(w * t), -a, c * (s + a) / ((s + a) ** 2 + w**2)),
+        (c * t ** (n - 1) * sympy.exp(-a * t), -a, c * sympy.factorial(n - 1) / (s + a) ** n),
+        (c * sympy.sinh(a * t), a, c * a / (s**2 - a**2)),
+        (c * sympy.sin(w * t) + t, 0, c * w / (s**2 + w**2) + 1 / s**2),
     ][kind]
-    return f, float(sigma)
+    return f, float(sigma), F
 
 
-def _check_transform(student, f, sigma):
+def _check_transform(student, f, sigma, expected):
     inputs = {"f": f}
     try:
         got = student.call("transform", f)
@@ -82,7 +126,6 @@ def _check_transform(student, f, sigma):
         fail(f"the result could not be sent back to the grader ({exc.detail}); if it came from sympy.laplace_transform "
              "without noconds=True, that is a tuple (F, abscissa, conditions): return F(s) alone",
              what="F(s) = L[f(t)]", inputs=inputs)
-    expected = lp.laplace_transform(f)
     points = [sigma + 1.5, sigma + 3.0, sigma + 2.0 + 1.0j]
     _expect_same_function(got, expected, "s", points, "F(s) = L[f(t)]", inputs,
                           hint="F(s) is the integral of f(t) exp(-s t) from 0 to infinity; sympy.laplace_transform(f, t, s, noconds=True).")
@@ -90,7 +133,7 @@ def _check_transform(student, f, sigma):
 
 @check("transform", points=1)
 def test_transform_public(student, rng):
-    _check_transform(student, sympy.exp(-2 * t) * sympy.sin(3 * t), -2.0)
+    _check_transform(student, sympy.exp(-2 * t) * sympy.sin(3 * t), -2.0, 3 / ((s + 2) ** 2 + 9))
     _check_transform(student, *_time_function(rng))
 
 
@@ -122,7 +165,8 @@ def _transform_function(rng, kinds=(0, 1, 2, 3)):
 def _check_inverse(student, F):
     inputs = {"F": F}
     got = student.call("inverse", F)
-    _expect_same_function(got, lp.inverse_laplace(F), "t", [0.3, 1.1, 2.7], "f(t) = L^-1[F(s)]", inputs,
+    times = [0.3, 1.1, 2.7]
+    _expect_same_function(got, _numeric_inverse(F, times), "t", times, "f(t) = L^-1[F(s)]", inputs,
                           hint="sympy.inverse_laplace_transform(F, s, t); a Heaviside(t) factor is fine for t > 0.")
 
 
@@ -173,11 +217,34 @@ def _as_term_dict(terms, what, inputs):
     return table
 
 
+def _partial_fraction_terms(num, den):
+    """``{(pole, power): coefficient}`` of num/den by matching coefficients (a linear solve, no sympy.apart).
+
+    num/den = sum c_pk / (s - p)^k  <=>  num = sum c_pk den / (s - p)^k, a square linear system in the c_pk;
+    the poles are sympy's exact roots of den (integers here), the solve is in floating point.
+    """
+    D = sympy.Poly(den, s)
+    roots = [(complex(p), int(m)) for p, m in sympy.roots(D).items()]
+    degree, lead = D.degree(), float(D.LC())
+    columns, keys = [], []
+    for p, m in roots:
+        for k in range(1, m + 1):
+            others = [q for q, mq in roots for _ in range(mq - (k if q == p else 0))]
+            poly = lead * np.poly(others) if others else np.array([lead])
+            columns.append(np.concatenate([np.zeros(degree - poly.size, dtype=complex), poly]))
+            keys.append((complex(round(p.real, 6), round(p.imag, 6)), k))
+    rhs = np.array([float(c) for c in num], dtype=complex)
+    rhs = np.concatenate([np.zeros(degree - rhs.size, dtype=complex), rhs])
+    coefficients = np.linalg.solve(np.array(columns).T, rhs)
+    scale = max(1.0, float(np.max(np.abs(coefficients))))
+    return {key: value for key, value in zip(keys, coefficients) if abs(value) > 1e-12 * scale}
+
+
 def _check_residues(student, num, den):
     inputs = {"num": num, "den": den}
     what = "partial-fraction terms (pole, power, coefficient)"
     got = _as_term_dict(student.call("residues", num, den), what, inputs)
-    expected = _as_term_dict(lp.partial_fractions(num, den).as_list(), what, inputs)
+    expected = _partial_fraction_terms(num, den)
     shown = sorted(((p.real, k) for p, k in expected), reverse=True)
     got_keys = sorted(((p.real, k) for p, k in got), reverse=True)
     expect_equal(len(got), len(expected), what="number of nonzero terms (one per pole and power)", inputs=inputs,
@@ -242,8 +309,9 @@ def test_arm_transform_hidden(student, rng):
 def _check_arm_response(student, K, a):
     inputs = {"K": K, "a": a}
     got = student.call("arm_step_response", K, a)
-    expected = lp.inverse_laplace(_arm_transform(K, a))
-    _expect_same_function(got, expected, "t", [0.25, 1.0, 2.5, 6.0], "theta_act(t) after a unit step", inputs,
+    times = [0.25, 1.0, 2.5, 6.0]
+    _expect_same_function(got, _numeric_inverse(_arm_transform(K, a), times), "t", times,
+                          "theta_act(t) after a unit step", inputs,
                           hint="Invert (1/s) K/(s^2 + a s + K): the response starts at 0 and tends to 1.")
 
 
@@ -265,32 +333,25 @@ def test_arm_response_hidden(student, rng):
 # ---------------------------------------------------------------------------------------------
 
 def _value_cases(rng):
+    """``[(F, f(0+), final value or None)]``; the values are written in closed form for each shape."""
     p, q = _rational(rng, 1, 3), _rational(rng, 4, 6)
     c, z = int(rng.integers(2, 9)), _rational(rng, 1, 4)
     w = int(rng.integers(1, 4))
     return [
-        c * (s + z) / (s * (s + p) * (s + q)),     # settles at c z/(p q), starts at 0
-        (c * s + z) / ((s + p) * (s + q)),         # starts at c, decays to 0
-        c / (s * (s**2 + w**2)),                   # oscillates: no final value
-        c / (s * (s - p)),                         # grows: no final value
+        (c * (s + z) / (s * (s + p) * (s + q)), 0, c * z / (p * q)),   # settles at c z/(p q) (not 1), starts at 0
+        ((c * s + z) / ((s + p) * (s + q)), c, 0),                     # starts at c, decays to 0
+        (c / (s * (s**2 + w**2)), 0, None),                            # oscillates: no final value
+        (c / (s * (s - p)), 0, None),                                  # grows: no final value
+        (c / (s**2 * (s + p)), 0, None),                               # a double pole at s = 0: a ramp
     ]
 
 
-def _reference_values(F):
-    try:
-        final = lp.final_value(F)
-    except ValueError:
-        final = None
-    return lp.initial_value(F), final
-
-
-def _check_values(student, F):
+def _check_values(student, F, initial, final):
     inputs = {"F": F}
     got = student.call("initial_final_values", F)
     if not (isinstance(got, (tuple, list)) and len(got) == 2):
         fail(f"expected a pair (initial, final), got {type(got).__name__}", what="initial and final values",
              inputs=inputs)
-    initial, final = _reference_values(F)
     try:
         got_initial = complex(sympy.N(got[0]))
     except (TypeError, ValueError):
@@ -314,13 +375,13 @@ def _check_values(student, F):
 
 @check("initial_final_values", points=2, timeout=30)
 def test_values_public(student, rng):
-    _check_values(student, 1 / (s * (s + 1) ** 2))
+    _check_values(student, 1 / (s * (s + 1) ** 2), 0, 1)
     cases = _value_cases(rng)
-    _check_values(student, cases[1])
-    _check_values(student, cases[2])
+    _check_values(student, *cases[1])
+    _check_values(student, *cases[2])
 
 
 @check("initial_final_values", points=2, hidden=True, timeout=30)
 def test_values_hidden(student, rng):
-    for F in _value_cases(rng):
-        _check_values(student, F)
+    for case in _value_cases(rng):
+        _check_values(student, *case)
