@@ -1,4 +1,17 @@
-"""Checks of lab 3, "Latency and sampling": every expected value comes from course.models.latency."""
+"""Checks of lab 3, "Latency and sampling": every expected value comes from course.models.latency.
+
+Input design (drawn per student from the check's ``rng``, plus fixed cases every student gets):
+
+* ``rightmost_delay_roots``: moderate delays (complex pairs, upper member first as the lab asks), small
+  delays (far-left pairs enter the n rightmost), an unstable loop (1.3 x the critical delay) and t0 = 0.
+* ``critical_delay_phase_margin``/``critical_delay_by_roots``: random loops and the notes' example; the
+  crossover frequency is checked in rad/s (a result in Hz or degrees is caught).
+* ``pade_order_needed``: tolerances from 1e-2 to 1e-9 (an absolute distance, not relative to |s|).
+* ``discrete_loop``: d = 0, 1 and 2..4 samples of delay; compared by poles, DC gain AND the frequency
+  response on the unit circle, since a delay in the feedback path instead of the forward path has the
+  same poles and DC gain but another response.
+* ``largest_stable_gain``: d = 0, 2 and 3..5 over periods 0.02..0.4 s.
+"""
 import control
 import numpy as np
 
@@ -22,6 +35,14 @@ def _count_without_split(roots, n):
     while n < len(roots) and roots[n - 1].imag > 0 and abs(roots[n] - np.conj(roots[n - 1])) < 1e-9:
         n += 1
     return n
+
+
+def _evaluate(sys, z):
+    """A SISO transfer function's value at the points ``z`` from its coefficients."""
+    num = np.atleast_1d(np.asarray(sys.num[0][0], dtype=float))
+    den = np.atleast_1d(np.asarray(sys.den[0][0], dtype=float))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return np.polyval(num, z) / np.polyval(den, z)
 
 
 def _as_complex_vector(got, what, inputs, function):
@@ -62,6 +83,12 @@ def _check_roots(student, a, K, t0, n):
     expect_true(np.all(np.diff(got.real) <= 1e-9 * (1 + np.abs(got.real[1:]))),
                 "the roots must be ordered rightmost first (decreasing real part)",
                 what=what, inputs=inputs, function="rightmost_delay_roots")
+    # the lab text: "for a complex pair, the member with positive imaginary part first"
+    for i in range(got.size - 1):
+        pair = abs(got[i] - np.conj(got[i + 1])) <= 1e-7 * (1 + abs(got[i])) and abs(got[i].imag) > 1e-9
+        expect_true(not pair or got[i].imag > 0,
+                    f"roots {i} and {i + 1} form a complex pair; the member with positive imaginary part "
+                    "comes first", what=what, inputs=inputs, function="rightmost_delay_roots")
 
 
 @check("rightmost_delay_roots", points=2)
@@ -163,6 +190,13 @@ def test_pade_order_hidden(student, rng):
     a, K = _loop(rng)
     for tol in (1e-2, 1e-6, 1e-9):
         _check_pade(student, a, K, round(float(rng.uniform(0.5, 4.0)), 3), tol)
+    # a fast loop (roots 300 to 1000 times larger, delays as much shorter): the tolerance is an absolute
+    # distance in the s-plane, so reading it relative to |s| gives another order here
+    a, K = _loop(rng)
+    lam = round(float(10 ** rng.uniform(2.5, 3.0)))
+    t0 = round(float(rng.uniform(0.5, 4.0)), 3)
+    for tol in (1e-2, 1e-4):
+        _check_pade(student, a * lam, K * lam**2, t0 / lam, tol)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -194,6 +228,13 @@ def _check_discrete(student, a, K, T, d):
     expect_close(float(np.real(got.dcgain())), 1.0, rtol=1e-6, what="DC gain of the closed loop (a type-1 loop "
                  "follows a constant reference exactly)", inputs=inputs, function="discrete_loop",
                  hint="Return the closed loop L/(1 + L), not the open loop L.")
+    # poles and DC gain do not see where the delay sits; the frequency response does
+    theta = np.array([0.3, 1.0, 2.0, 3.0])
+    z = np.exp(1j * theta)
+    expect_close(_evaluate(got, z), _evaluate(latency.discrete_closed_loop(a, K, T, d), z), rtol=1e-6, atol=1e-9,
+                 what=f"closed-loop frequency response at z = exp(j w T), w T = {theta.tolist()} rad",
+                 inputs=inputs, function="discrete_loop",
+                 hint="The delay z^-d belongs in the forward path: z^-d G / (1 + z^-d G), not G / (1 + z^-d G).")
 
 
 @check("discrete_loop", points=2)
