@@ -11,6 +11,9 @@ Input design (drawn per student from the check's ``rng``, plus fixed cases every
   response on the unit circle, since a delay in the feedback path instead of the forward path has the
   same poles and DC gain but another response.
 * ``largest_stable_gain``: d = 0, 2 and 3..5 over periods 0.02..0.4 s.
+* ``alias_frequency``: arrays with frequencies below and above fs/2, above fs and above 2 fs (several
+  folds), the edges f = fs/2, f = m fs and f = 0, and a plain number.
+* ``nyquist_period``: slow (T of seconds) and fast (T of milliseconds) signals, in rad/s.
 """
 import control
 import numpy as np
@@ -271,3 +274,63 @@ def test_largest_gain_hidden(student, rng):
     a, _ = _loop(rng)
     for d in (0, 2, int(rng.integers(3, 6))):
         _check_gain(student, a, round(float(rng.uniform(0.02, 0.4)), 3), d)
+
+
+# ---------------------------------------------------------------------------------------------
+# E. sampling and aliasing
+# ---------------------------------------------------------------------------------------------
+
+def _check_alias(student, f, fs):
+    f = np.asarray(f, dtype=float) if np.ndim(f) else float(f)
+    inputs = {"f": f, "fs": fs}
+    got = student.call("alias_frequency", f, fs)
+    # atol: an angle-based method (np.angle of exp(2 pi j f/fs)) is exact to about 1e-15 fs
+    expect_close(got, latency.alias_frequency(f, fs), rtol=1e-9, atol=1e-9 * fs,
+                 what="apparent frequency in Hz, in [0, fs/2]", inputs=inputs, function="alias_frequency",
+                 hint="Frequencies f and f - m fs give the same samples for every integer m; the alias is the "
+                      "member of that family in [0, fs/2] (fold at fs/2, not only subtract fs once).")
+
+
+@check("alias_frequency", points=1)
+def test_alias_frequency_public(student, rng):
+    fs = round(float(rng.uniform(20.0, 500.0)), 1)
+    _check_alias(student, fs * np.array([float(rng.uniform(0.05, 0.45)), float(rng.uniform(0.55, 0.95)),
+                                         float(rng.uniform(1.1, 1.9))]), fs)
+
+
+@check("alias_frequency", points=2, hidden=True)
+def test_alias_frequency_hidden(student, rng):
+    fs = round(float(rng.uniform(20.0, 500.0)), 1)
+    # below and above the Nyquist frequency, above fs, above 2 fs (several folds), and the edges:
+    # exactly fs/2, exactly a multiple of fs, zero
+    ratios = [float(rng.uniform(0.05, 0.45)), float(rng.uniform(0.55, 0.95)), float(rng.uniform(1.05, 1.45)),
+              float(rng.uniform(2.6, 7.4)), 0.5, float(rng.integers(1, 5)), 0.0]
+    _check_alias(student, fs * np.array(ratios), fs)
+    _check_alias(student, round(float(rng.uniform(3.6, 9.4)) * fs, 3), fs)        # a plain number
+
+
+def _check_nyquist(student, omega_max):
+    inputs = {"omega_max": omega_max}
+    got = student.call("nyquist_period", omega_max)
+    expected = np.pi / omega_max             # omega_max = omega_s / 2 = pi / T
+    expect_close(got, expected, rtol=1e-9, what="longest sampling period T in s", inputs=inputs,
+                 function="nyquist_period",
+                 hint="omega_max must be at the Nyquist frequency: omega_max = omega_s / 2 with omega_s = 2 pi / T "
+                      "in rad/s (or f_max = omega_max / (2 pi) Hz = fs / 2).")
+    # an independent consequence: sampled at T, omega_max is seen at its own frequency
+    if isinstance(got, float) and got > 0:
+        f_max = omega_max / (2 * np.pi)
+        expect_close(latency.alias_frequency(f_max, 1.0 / got), f_max, rtol=1e-9,
+                     what="frequency (Hz) at which omega_max is seen when sampled with your T", inputs=inputs,
+                     function="nyquist_period")
+
+
+@check("nyquist_period", points=1)
+def test_nyquist_period_public(student, rng):
+    _check_nyquist(student, round(float(rng.uniform(2.0, 60.0)), 2))
+
+
+@check("nyquist_period", points=1, hidden=True)
+def test_nyquist_period_hidden(student, rng):
+    _check_nyquist(student, round(float(10 ** rng.uniform(-1, 0)), 4))     # slow: T of several seconds
+    _check_nyquist(student, round(float(10 ** rng.uniform(2, 4)), 1))      # fast: T of milliseconds
