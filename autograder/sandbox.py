@@ -14,7 +14,7 @@ expected values stay in the grader. Killing A kills B (parent-death signal), and
 kills every process left in the namespace, so nothing outlives a submission.
 
 bubblewrap gives the zygote a read-only system (``/usr``, ``/etc``, the Python installation,
-the course packages), no network, and no instructor files: solutions, checks, mutants,
+the course packages), no network, and no instructor files: solutions, checks, mutants, alternatives,
 submissions and the output folder are simply not mounted. Without ``bwrap`` the zygote runs
 directly and only the resource limits (plus namespaces, when the grader runs as root) apply;
 the ``sandbox`` field of every result says which.

@@ -26,7 +26,8 @@ KIT_PACKAGES = ("course", "sim", "autograder", "coursekit")
 
 #: Paths (relative to a course folder) student code must never see: solutions, hidden checks,
 #: mutants, the repository's history and a gradebook left at the top.
-_INSTRUCTOR_PATHS = ("solutions", "autograder/checks", "autograder/mutants", ".git", "gradebook.db")
+_INSTRUCTOR_PATHS = ("solutions", "autograder/checks", "autograder/mutants", "autograder/alternatives", ".git",
+                     "gradebook.db")
 
 #: Modules of ``autograder/`` a student needs for ``check()`` in a notebook (the sandbox and the
 #: batch grader stay with the instructor).
@@ -127,6 +128,7 @@ class CourseLayout:
         self.labs = self.root / "labs"
         self.checks = self.root / "autograder" / "checks"
         self.mutants = self.root / "autograder" / "mutants"
+        self.alternatives = self.root / "autograder" / "alternatives"
         self.dist = self.root / "dist" / "student"
 
     def __repr__(self):
@@ -283,10 +285,27 @@ class CourseLayout:
         >>> CourseLayout("/nonexistent").mutant_files("lab1")
         []
         """
-        folder = self.mutant_dir(lab)
-        if not folder.is_dir():
-            return []
-        return sorted(p for p in folder.glob("*.py") if not p.name.startswith("_"))
+        return _py_files(self.mutant_dir(lab))
+
+    def alternative_files(self, lab):
+        """Return ``lab``'s correct alternative versions of graded functions, in name order.
+
+        Parameters
+        ----------
+        lab : str
+            The lab's folder name.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The ``*.py`` files of ``autograder/alternatives/<lab>/`` (``_`` files left out).
+
+        Examples
+        --------
+        >>> CourseLayout("/nonexistent").alternative_files("lab1")
+        []
+        """
+        return _py_files(self.alternatives / lab)
 
     def check_lab_names(self):
         """Return the labs that have a check module, in natural order.
@@ -317,7 +336,7 @@ class CourseLayout:
         Examples
         --------
         >>> [p.name for p in CourseLayout("/srv/c").instructor_paths()]
-        ['solutions', 'checks', 'mutants', '.git', 'gradebook.db']
+        ['solutions', 'checks', 'mutants', 'alternatives', '.git', 'gradebook.db']
         """
         return [self.root / rel for rel in _INSTRUCTOR_PATHS]
 
@@ -352,3 +371,10 @@ class CourseLayout:
         True
         """
         return KIT_ROOT / "course"
+
+
+def _py_files(folder):
+    """The ``*.py`` files of ``folder`` in name order, less those starting with ``_``; none if it is missing."""
+    if not folder.is_dir():
+        return []
+    return sorted(p for p in folder.glob("*.py") if not p.name.startswith("_"))
