@@ -74,17 +74,25 @@ def list_submissions(folder, lab):
     """
     folder = Path(folder)
     found = {}
+    # Links and special files are listed, not skipped: reading them is refused with a message
+    # (autograder.submission_files), so the student gets a result that says why.
     for entry in sorted(os.scandir(folder), key=lambda e: e.name):
         if entry.name in (".ipynb_checkpoints", ".git") or entry.name.startswith(_TMP_PREFIX):
             continue
-        if entry.is_dir(follow_symlinks=False):
+        if entry.is_symlink() and not entry.name.endswith(".ipynb"):
+            found[entry.name] = Path(entry.path) / lab / f"{lab}.ipynb"  # a linked student folder
+        elif entry.is_dir(follow_symlinks=False):
             lab_dir = Path(entry.path) / lab
+            if lab_dir.is_symlink():
+                found[entry.name] = lab_dir / f"{lab}.ipynb"
+                continue
             if not lab_dir.is_dir():
                 continue
-            notebooks = sorted(p for p in lab_dir.glob("*.ipynb") if p.is_file())
+            notebooks = sorted(Path(e.path) for e in os.scandir(lab_dir)
+                               if e.name.endswith(".ipynb") and not e.is_dir(follow_symlinks=False))
             preferred = [p for p in notebooks if p.stem == lab]
             found[entry.name] = (preferred or notebooks or [None])[0]
-        elif entry.is_file(follow_symlinks=False) and entry.name.endswith(".ipynb"):
+        elif entry.name.endswith(".ipynb"):
             found.setdefault(entry.name[: -len(".ipynb")], Path(entry.path))
     return sorted(found.items())
 
@@ -380,6 +388,7 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
     """
     from autograder import runner
     from autograder.sandbox import Limits
+    from autograder.submission_files import RefusedFile, read_submission_file
 
     root = Path(root or runner.course_root()).resolve()
     submissions, out = Path(submissions).resolve(), Path(out).resolve()
@@ -406,7 +415,10 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
         if path is None:
             return None
         try:
-            return _read_capped(path, int(limits.max_notebook_mb * (1 << 20)))
+            return read_submission_file(submissions, path.relative_to(submissions),
+                                        limit=int(limits.max_notebook_mb * (1 << 20)))
+        except RefusedFile as exc:  # graded as invalid with this message (autograder.grading)
+            return exc
         except OSError:
             return b""
 

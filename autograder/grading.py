@@ -17,6 +17,7 @@ from pathlib import Path
 
 from autograder import framework, plain, runner
 from autograder.sandbox import ChildDied, Limits, Sandbox
+from autograder.submission_files import RefusedFile
 
 __all__ = ["Grader", "RemoteStudent", "grade_unit"]
 
@@ -191,6 +192,10 @@ class Grader:
         if notebook_bytes is None:
             return self._record(student_id, notebook_name, self._not_run("no notebook was submitted"), [], t0, {},
                                 notebook_error="no notebook was submitted")
+        if isinstance(notebook_bytes, RefusedFile):  # a link or special file in the submissions folder
+            why = str(notebook_bytes)
+            return self._record(student_id, notebook_name, self._not_run(f"not graded: {why}"), [], t0, {},
+                                notebook_error=why)
         if len(notebook_bytes) > lim.max_notebook_mb * (1 << 20):
             why = f"the notebook is larger than {lim.max_notebook_mb:g} MB"
             return self._record(student_id, notebook_name, self._not_run(why), [], t0, {}, notebook_error=why)
