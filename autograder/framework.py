@@ -24,6 +24,7 @@ import numpy as np
 __all__ = [
     "check", "CheckSpec", "checks_of", "Student",
     "StudentError", "MissingFunction", "NotYetDone", "StudentException", "CallTimeout", "WrongType",
+    "ForbiddenCall", "ChangedInput",
     "CheckFailed", "expect_close", "expect_equal", "expect_true", "fail",
     "format_value", "format_inputs", "note_call", "check_rng", "run_check", "run_checks", "hidden_context",
 ]
@@ -193,12 +194,26 @@ class WrongType(StudentError):
     kind = "wrong type"
 
 
+class ForbiddenCall(StudentError):
+    """The function called something its lab does not allow (see :mod:`autograder.rules`)."""
+
+    kind = "forbidden"
+
+
+class ChangedInput(StudentError):
+    """The function changed one of its arguments in place."""
+
+    kind = "changed its input"
+
+
 class CheckFailed(AssertionError):
     """A comparison failed; the message teaches what went wrong."""
 
 
 # Set while a hidden check runs, so messages omit expected values without every check saying so.
 _HIDDEN = contextvars.ContextVar("autograder_hidden_check", default=False)
+# Graded functions that broke their lab's rule during the running run_checks: {function: message}.
+_VIOLATIONS = contextvars.ContextVar("autograder_rule_violations", default=None)
 # The student function called last inside the running check, so messages can name it.
 _LAST_CALL = contextvars.ContextVar("autograder_last_call", default=None)
 
@@ -607,6 +622,8 @@ def run_check(fn, student, *, lab, student_id):
         passed, status, message = False, "failed", str(exc)
     except StudentError as exc:
         passed, status, message = False, exc.kind, _student_error_message(exc)
+        if isinstance(exc, ForbiddenCall) and _VIOLATIONS.get() is not None:
+            _VIOLATIONS.get().setdefault(exc.function, message)
     except Exception as exc:  # a bug in the check itself must not look like the student's fault
         passed, status = False, "check error"
         message = (f"The check itself failed ({type(exc).__name__}); this is not your fault, "
@@ -630,6 +647,10 @@ def _student_error_message(exc):
         return f"{exc.function} did not return in time: {exc.detail}"
     if isinstance(exc, WrongType):
         return f"{exc.function} returned a value the grader cannot use: {exc.detail}"
+    if isinstance(exc, ForbiddenCall):
+        return exc.detail
+    if isinstance(exc, ChangedInput):
+        return f"{exc.function} {exc.detail}"
     return f"{exc.function} raised an error: {exc.detail}"
 
 
@@ -656,9 +677,33 @@ def run_checks(module, student, *, lab, student_id, hidden=None, function=None, 
         One record per check (see :func:`run_check`).
     """
     results = []
-    for fn in checks_of(module, hidden=hidden, function=function):
-        rec = run_check(fn, student, lab=lab, student_id=student_id)
-        results.append(rec)
-        if on_result is not None:
-            on_result(rec)
+    violations = {}
+    token = _VIOLATIONS.set(violations)
+    try:
+        for fn in checks_of(module, hidden=hidden, function=function):
+            rec = run_check(fn, student, lab=lab, student_id=student_id)
+            results.append(rec)
+            if on_result is not None:
+                on_result(rec)
+    finally:
+        _VIOLATIONS.reset(token)
+    # A function that broke its lab's rule in any check loses all of its checks, not only the ones
+    # whose inputs happened to reach the forbidden call.
+    for rec in results:
+        broken = [violations[f] for f in rec["functions"] if f in violations]
+        if broken and rec["status"] != "forbidden":
+            rec.update(points=0.0, passed=False, status="forbidden", message=broken[0])
+    _note_cell_errors(results, getattr(student, "cell_errors", None) or ())
     return results
+
+
+def _note_cell_errors(results, cell_errors):
+    """Add to each check of a function the errors it raised in the student's own notebook cells."""
+    for rec in results:
+        notes = [e for e in cell_errors for f in rec["functions"] if e.get("function") == f]
+        if notes:
+            first = notes[0]
+            more = f" (and {len(notes) - 1} more)" if len(notes) > 1 else ""
+            note = (f"In your notebook, cell {first.get('cell')} raised an error inside {first['function']}: "
+                    f"{first.get('error')}{more}.")
+            rec["message"] = f"{rec['message']} {note}".strip()

@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 from autograder import framework, plain, runner
+from autograder.rules import LabRules
 from autograder.sandbox import ChildDied, Limits, Sandbox
 from autograder.submission_files import RefusedFile
 
@@ -37,6 +38,7 @@ class RemoteStudent:
         self.notes = []            # crashes and restarts, for the result message
         self.features = {}
         self.timeout = limits.call_timeout
+        self.rules = LabRules()     # what graded functions may not call (set by the Grader)
 
     # --- lifecycle
     def start(self):
@@ -47,7 +49,8 @@ class RemoteStudent:
                 return self
             session = self.sandbox.spawn(self.slot, self.limits)
             try:
-                ready = session.start(self.notebook_bytes, self.student_id, self.skip)
+                ready = session.start(self.notebook_bytes, self.student_id, self.skip,
+                                      forbid=self.rules.all_patterns())
             except ChildDied as exc:
                 cell = session.current_cell
                 if cell is not None and self.restarts < self.limits.restarts:
@@ -93,7 +96,8 @@ class RemoteStudent:
             raise RuntimeError(f"check inputs are not plain data: {exc}") from None
         timeout = max(0.05, min(self.timeout, self.deadline - time.monotonic()))
         try:
-            status, value = self.session.call(name, args_tree, kwargs_tree, timeout)
+            status, value = self.session.call(name, args_tree, kwargs_tree, timeout,
+                                              forbid=self.rules.patterns_for(name))
         except ChildDied as exc:
             self.notes.append(exc.reason)
             if exc.timed_out:
@@ -142,6 +146,8 @@ class Grader:
                 self.sandbox.close()
             raise
         self.max_score = runner.max_score(self.module)
+        self.rules = LabRules.of(self.module)
+        self.rules.validate()  # a wrong declaration stops grading here, before any submission
         import scipy.optimize  # noqa: F401  (used by expect_close(sort="complex"); import while the zygote starts)
         self._slots = queue.Queue()
         for i in range(self.jobs):
@@ -201,6 +207,7 @@ class Grader:
             return self._record(student_id, notebook_name, self._not_run(why), [], t0, {}, notebook_error=why)
         student = RemoteStudent(self.sandbox, slot, lim, notebook_bytes, student_id,
                                 time.monotonic() + lim.submission_timeout)
+        student.rules = self.rules
         try:
             student.start()
             if student.notebook_error:

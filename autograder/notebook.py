@@ -19,6 +19,7 @@ import warnings
 from pathlib import Path
 
 from autograder import framework, runner
+from autograder.rules import LabRules
 
 __all__ = ["check", "grade", "format_table"]
 
@@ -91,7 +92,8 @@ def format_table(results):
     str
     """
     labels = {"passed": "passed", "failed": "FAILED", "not yet done": "not yet done", "missing": "missing",
-              "timeout": "TIMEOUT", "exception": "ERROR", "wrong type": "WRONG TYPE", "check error": "check error"}
+              "timeout": "TIMEOUT", "exception": "ERROR", "wrong type": "WRONG TYPE", "check error": "check error",
+              "forbidden": "NOT ALLOWED", "changed its input": "CHANGED INPUT"}
     rows = [("check", "function", "points", "result")]
     for r in results:
         rows.append((r["name"], ", ".join(r["functions"]), f"{r['points']:g}/{r['max_points']:g}",
@@ -134,7 +136,8 @@ def check(function=None, *, lab=None):
     ns = _caller_globals()
     lab = _find_lab(lab, ns, function)
     module = runner.load_checks(lab)
-    student = runner.NamespaceStudent(ns)
+    # the lab's rules apply here as in grading, so a delegating function shows up before submission
+    student = runner.NamespaceStudent(ns, rules=LabRules.of(module))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         with contextlib.redirect_stdout(io.StringIO()):
@@ -200,7 +203,8 @@ def grade(function, hidden=False, *, lab=None):
         with _silenced():
             lab = _find_lab(lab, ns, function)
             module = runner.load_checks(lab)
-            results = framework.run_checks(module, runner.NamespaceStudent(ns), lab=lab, student_id=_student_id(),
+            results = framework.run_checks(module, runner.NamespaceStudent(ns, rules=LabRules.of(module)), lab=lab,
+                                           student_id=_student_id(),
                                            hidden=bool(hidden), function=function)
     except Exception:
         return 0.0

@@ -11,6 +11,7 @@ import builtins
 import contextlib
 import copy
 import importlib.util
+import inspect
 import io
 import json
 import os
@@ -23,6 +24,7 @@ import traceback
 from pathlib import Path
 
 from autograder import framework, plain
+from autograder.rules import LabRules, Watcher
 
 __all__ = [
     "NotebookError", "read_notebook", "student_cells", "clean_source", "execute_cells", "execute_notebook",
@@ -230,6 +232,17 @@ def _describe_exception(exc, tb=None):
     return f"{name}: {text}{where}" if text else f"{name}{where}"
 
 
+def _raising_function(exc):
+    """The innermost notebook-defined function the exception passed through, or ``None``."""
+    try:
+        for frame in reversed(traceback.extract_tb(exc.__traceback__)):
+            if frame.filename.startswith("<cell ") and frame.name != "<module>":
+                return frame.name
+    except BaseException:
+        pass
+    return None
+
+
 @contextlib.contextmanager
 def _alarm(seconds):
     """Interrupt the block after ``seconds`` of wall time (main thread only; otherwise no limit)."""
@@ -271,7 +284,7 @@ def execute_cells(cells, namespace, *, cell_timeout=None, on_cell=None):
     errors = []
     for index, src in cells:
         code_text = clean_source(src)
-        error = None
+        error = function = None
         if code_text is None or not code_text.strip():
             continue
         try:
@@ -291,8 +304,9 @@ def execute_cells(cells, namespace, *, cell_timeout=None, on_cell=None):
                 error = f"KeyboardInterrupt (cell {index})"
             except BaseException as exc:  # any student error: record it, keep going
                 error = _describe_exception(exc)
+                function = _raising_function(exc)
         if error is not None:
-            errors.append({"cell": index, "error": error})
+            errors.append({"cell": index, "error": error, **({"function": function} if function else {})})
         if on_cell is not None:
             on_cell(index, error)
     return errors
@@ -327,11 +341,29 @@ def execute_notebook(nb, namespace=None, *, cell_timeout=None):
 # calling student functions
 # --------------------------------------------------------------------------------------------
 
-def call_function(namespace, name, args, kwargs, timeout=None):
+def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, forbid=()):
     """Call ``namespace[name](*args, **kwargs)`` and return ``("ok", plain_tree)`` or ``(kind, detail)``.
 
     The return value is encoded with :func:`autograder.plain.to_plain`; ``kind`` is one of
-    ``"missing"``, ``"not yet done"``, ``"exception"``, ``"timeout"``, ``"wrong type"``.
+    ``"missing"``, ``"not yet done"``, ``"exception"``, ``"timeout"``, ``"wrong type"``,
+    ``"forbidden"`` (the function reached a name in ``forbid``, see :mod:`autograder.rules`) and
+    ``"changed its input"`` (an argument differs after the call from what was passed).
+
+    Parameters
+    ----------
+    namespace : dict
+    name : str
+    args : sequence
+    kwargs : dict
+    timeout : float, optional
+    watcher : autograder.rules.Watcher, optional
+        Follows the call; required for ``forbid`` to be enforced.
+    forbid : iterable of str, optional
+        Names the function may not call.
+
+    Returns
+    -------
+    (str, object)
     """
     fn = namespace.get(name)
     if fn is None:
@@ -341,25 +373,69 @@ def call_function(namespace, name, args, kwargs, timeout=None):
     args = copy.deepcopy(list(args))
     kwargs = copy.deepcopy(dict(kwargs))
     try:
+        before = plain.to_plain([args, kwargs])
+    except plain.PlainError:
+        before = None
+    forbid = tuple(forbid) if watcher is not None else ()
+    outcome = None
+    try:
         with _alarm(timeout):
-            value = fn(*args, **kwargs)
-            tree = plain.to_plain(value)
+            value = watcher.run(name, forbid, fn, args, kwargs) if forbid else fn(*args, **kwargs)
+            broken = watcher.violation if forbid else None
+            if broken is None:
+                tree = plain.to_plain(value)
     except _Timeout:
-        return "timeout", f"no result after {timeout:g} s (an endless loop, or a very slow computation?)"
+        outcome = "timeout", f"no result after {timeout:g} s (an endless loop, or a very slow computation?)"
     except plain.PlainError as exc:
-        return "wrong type", f"it returned {exc}; return numbers, arrays, lists, a control system or a sympy expression."
+        outcome = "wrong type", f"it returned {exc}; return numbers, arrays, lists, a control system or a sympy expression."
     except NotImplementedError as exc:
-        return "not yet done", _describe_exception(exc)
+        outcome = "not yet done", _describe_exception(exc)
     except SystemExit as exc:
-        return "exception", f"it called sys.exit({exc.code!r})"
+        outcome = "exception", f"it called sys.exit({exc.code!r})"
     except BaseException as exc:
-        return "exception", _describe_exception(exc)
+        outcome = "exception", _describe_exception(exc)
+    if forbid and watcher.violation is not None:  # a broken rule outranks whatever the call did after it
+        return "forbidden", str(watcher.violation)
+    if outcome is not None:
+        return outcome
+    changed = _changed_arguments(fn, before, args, kwargs)
+    if changed:
+        return "changed its input", (
+            f"it changed its argument{'s' if len(changed) > 1 else ''} {', '.join(changed)} in place, so the caller's "
+            "value changed too (in your notebook every later cell would see the changed value); work on a copy "
+            "instead, e.g. np.array(x, dtype=float) or dict(params).")
     return "ok", tree
+
+
+def _changed_arguments(fn, before, args, kwargs):
+    """Names of the arguments whose plain-data form differs from ``before`` (``[]`` when unknown)."""
+    if before is None:
+        return []
+    try:
+        after = plain.to_plain([args, kwargs])
+    except plain.PlainError:
+        after = None
+    if after == before:
+        return []
+    try:
+        names = list(inspect.signature(fn).parameters)
+    except (TypeError, ValueError):
+        names = []
+    changed = []
+    for i, old in enumerate(before[0]):
+        new = after[0][i] if after is not None and i < len(after[0]) else None
+        if new != old:
+            changed.append(names[i] if i < len(names) else f"#{i + 1}")
+    for key, old in before[1].items():
+        if after is None or after[1].get(key) != old:
+            changed.append(key)
+    return changed or ["(one of them)"]
 
 
 _ERRORS = {"missing": framework.MissingFunction, "not yet done": framework.NotYetDone,
            "exception": framework.StudentException, "timeout": framework.CallTimeout,
-           "wrong type": framework.WrongType}
+           "wrong type": framework.WrongType, "forbidden": framework.ForbiddenCall,
+           "changed its input": framework.ChangedInput}
 
 
 def raise_for(name, kind, detail):
@@ -374,16 +450,20 @@ class NamespaceStudent:
     same types either way.
     """
 
-    def __init__(self, namespace, timeout=10.0):
+    def __init__(self, namespace, timeout=10.0, rules=None, cell_errors=()):
         self.namespace = namespace
         self.timeout = timeout
+        self.rules = rules or LabRules()
+        self.watcher = Watcher(self.rules.all_patterns()) if self.rules else None
+        self.cell_errors = list(cell_errors)
 
     def set_call_timeout(self, seconds):
         self.timeout = seconds
 
     def call(self, name, *args, **kwargs):
         framework.note_call(name)
-        status, value = call_function(self.namespace, name, args, kwargs, self.timeout)
+        status, value = call_function(self.namespace, name, args, kwargs, self.timeout, watcher=self.watcher,
+                                      forbid=self.rules.patterns_for(name))
         if status != "ok":
             raise_for(name, status, value)
         try:
@@ -499,7 +579,7 @@ def grade_namespace(lab, namespace, *, student_id, hidden=None, function=None, r
         ``lab, student_id, score, max_score, status, message, checks, cell_errors``.
     """
     module = load_checks(lab, root)
-    student = NamespaceStudent(namespace)
+    student = NamespaceStudent(namespace, rules=LabRules.of(module), cell_errors=cell_errors)
     checks = framework.run_checks(module, student, lab=lab, student_id=student_id, hidden=hidden, function=function)
     score, total, status, message = summarise(checks, cell_errors)
     return {"lab": lab, "student_id": student_id, "score": score, "max_score": total, "status": status,

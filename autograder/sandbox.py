@@ -341,15 +341,17 @@ class Session:
         except Exception:
             return default
 
-    def start(self, notebook_bytes, student_id, skip=()):
+    def start(self, notebook_bytes, student_id, skip=(), forbid=()):
         """Send the notebook; return ``{"cell_errors": [...], "notebook_error": str|None}``.
 
-        Raises :class:`ChildDied` with ``current_cell`` set when a cell hangs or kills the process.
+        ``forbid`` lists every name some graded function may not call (:mod:`autograder.rules`); the
+        child resolves them before it runs the student's first cell. Raises :class:`ChildDied` with
+        ``current_cell`` set when a cell hangs or kills the process.
         """
         lim = self.limits
         try:
             send_json(self.sock, {"op": "run", "student_id": student_id, "cell_timeout": lim.cell_timeout,
-                                  "skip": sorted(skip)})
+                                  "skip": sorted(skip), "forbid": sorted(forbid)})
             send_frame(self.sock, "B", notebook_bytes)
         except OSError:
             raise self._die("the process running your notebook did not start") from None
@@ -373,8 +375,13 @@ class Session:
                 self.current_cell = None
                 self.features = msg.get("features") if isinstance(msg.get("features"), dict) else {}
                 errs = msg.get("cell_errors") if isinstance(msg.get("cell_errors"), list) else []
-                errs = [{"cell": e.get("cell"), "error": str(e.get("error"))[:500]} for e in errs[:50] if isinstance(e, dict)]
+                errs = [{"cell": e.get("cell"), "error": str(e.get("error"))[:500],
+                         **({"function": e["function"][:100]} if isinstance(e.get("function"), str) else {})}
+                        for e in errs[:50] if isinstance(e, dict)]
                 nerr = msg.get("notebook_error")
+                if msg.get("rules_error"):
+                    raise RuntimeError(f"the lab's FORBIDDEN_CALLS could not be resolved in the sandbox: "
+                                       f"{msg['rules_error']}")
                 return {"cell_errors": errs, "notebook_error": str(nerr)[:500] if nerr else None}
             else:
                 raise self._die("the notebook's process sent something unexpected")
@@ -384,13 +391,16 @@ class Session:
         self.close()
         return ChildDied(reason, timed_out)
 
-    def call(self, name, args_tree, kwargs_tree, timeout):
-        """Return ``(status, value_tree_or_detail)`` (see :func:`autograder.runner.call_function`)."""
+    def call(self, name, args_tree, kwargs_tree, timeout, forbid=()):
+        """Return ``(status, value_tree_or_detail)`` (see :func:`autograder.runner.call_function`).
+
+        ``forbid``: the names this function may not call (a subset of those given to :meth:`start`).
+        """
         if self.dead:
             raise ChildDied(self.dead)
         try:
             send_json(self.sock, {"op": "call", "name": name, "args": args_tree, "kwargs": kwargs_tree,
-                                  "timeout": timeout})
+                                  "timeout": timeout, "forbid": list(forbid)})
             msg = recv_json(self.sock, time.monotonic() + timeout + 2.0)
         except TimeoutError:
             raise self._die(f"{name} did not return within {timeout:g} s (and ignored the interrupt)", True) from None
@@ -402,6 +412,8 @@ class Session:
             raise self._die("the notebook's process sent something unexpected")
         if msg["status"] == "ok":
             return "ok", msg.get("value")
+        if msg["status"] == "check error":  # the grader's own mistake: never the student's fault
+            raise RuntimeError(str(msg.get("detail", ""))[:600])
         return msg["status"], str(msg.get("detail", ""))[:600]
 
     def close(self):
@@ -765,6 +777,19 @@ def _serve(sock, features):
         os._exit(0)
     os.environ["COURSE_STUDENT_ID"] = str(header.get("student_id", ""))
     skip = set(header.get("skip") or [])
+    # The lab's rules are resolved to code before any student code runs; the watcher is held only
+    # here (no module global leads to it).
+    forbidden = tuple(str(p) for p in header.get("forbid") or [])
+    watcher = None
+    if forbidden:
+        from autograder.rules import Watcher
+
+        try:
+            watcher = Watcher(forbidden)
+        except Exception as exc:  # the kit's declaration is wrong: grading must stop, loudly
+            send_json(sock, {"op": "ready", "notebook_error": None, "cell_errors": [], "features": features,
+                             "rules_error": f"{type(exc).__name__}: {exc}"[:500]})
+            os._exit(0)
     cell_timeout = float(header.get("cell_timeout") or 30)
     try:
         nb = runner.read_notebook(notebook_bytes)
@@ -803,7 +828,12 @@ def _serve(sock, features):
             kwargs = plain.from_plain(msg.get("kwargs"))
         except plain.PlainError:
             args, kwargs = [], {}
-        status, value = runner.call_function(ns, name, args, kwargs, float(msg.get("timeout") or 10))
+        forbid = [p for p in msg.get("forbid") or [] if p in forbidden]
+        if len(forbid) != len(msg.get("forbid") or []):
+            status, value = "check error", "the call names a rule that was not resolved at start"
+        else:
+            status, value = runner.call_function(ns, name, args, kwargs, float(msg.get("timeout") or 10),
+                                                 watcher=watcher, forbid=forbid)
         if os.getpid() != me:
             os._exit(0)
         reply = {"op": "result", "status": status}

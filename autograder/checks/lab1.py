@@ -11,6 +11,13 @@ from course.models.direct_drive import step_metrics as reference_step_metrics
 
 LAB = "lab1"
 
+#: What the graded functions may not call (enforced while each one runs, see autograder.rules); the lab
+#: text states each rule where its task is set. The loop is to be built from polynomials, the metrics measured.
+FORBIDDEN_CALLS = {
+    "*": ("course.models", "control.feedback", "control.TransferFunction.feedback", "control.StateSpace.feedback"),
+    "step_metrics": ("control.step_info",),
+}
+
 
 # ---------------------------------------------------------------------------------------------
 # random inputs

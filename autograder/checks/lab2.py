@@ -11,6 +11,13 @@ from course.models import laplace as lp
 
 LAB = "lab2"
 
+#: What the graded functions may not call (enforced while each one runs, see autograder.rules); the lab
+#: text states each rule where its task is set. The residues come from the formula, not from a partial-fraction routine.
+FORBIDDEN_CALLS = {
+    "*": ("course.models",),
+    "residues": ("sympy.polys.partfrac",),
+}
+
 t, s = lp.t, lp.s
 
 

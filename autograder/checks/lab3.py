@@ -7,6 +7,13 @@ from course.models import latency
 
 LAB = "lab3"
 
+#: What the graded functions may not call (enforced while each one runs, see autograder.rules); the lab
+#: text states each rule where its task is set. The phase margin is found from |L(jw)| = 1, not asked of a library.
+FORBIDDEN_CALLS = {
+    "*": ("course.models",),
+    "critical_delay_phase_margin": ("control.margin", "control.stability_margins"),
+}
+
 
 # ---------------------------------------------------------------------------------------------
 # random inputs

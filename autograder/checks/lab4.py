@@ -10,6 +10,12 @@ from course.models.dc_motor import DCMotor, power_balance
 
 LAB = "lab4"
 
+#: What the graded functions may not call (enforced while each one runs, see autograder.rules); the lab
+#: text states the rule.
+FORBIDDEN_CALLS = {
+    "*": ("course.models",),
+}
+
 
 # ---------------------------------------------------------------------------------------------
 # random inputs

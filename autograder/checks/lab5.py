@@ -6,6 +6,12 @@ from course.models import tendon_finger as tf
 
 LAB = "lab5"
 
+#: What the graded functions may not call (enforced while each one runs, see autograder.rules); the lab
+#: text states the rule: the simulator comes from course.models.tendon_finger, the laws are the student's.
+FORBIDDEN_CALLS = {
+    "*": ("course.models",),
+}
+
 
 # ---------------------------------------------------------------------------------------------
 # random inputs

@@ -12,6 +12,13 @@ from course.models.flexible_joint import (
 
 LAB = "lab6"
 
+#: What the graded functions may not call (enforced while each one runs, see autograder.rules); the lab
+#: text states each rule where its task is set. Placement is by coefficient matching; lqr_gains may use control.lqr.
+FORBIDDEN_CALLS = {
+    "*": ("course.models",),
+    "placement_gains": ("control.place", "control.acker", "control.lqr", "scipy.signal.place_poles"),
+}
+
 _KEYS = ("m", "b", "k", "d_q", "d_theta")
 
 

@@ -22,6 +22,12 @@ from sim.roger import RogerScene
 
 LAB = "lab7"
 
+#: What the graded functions may not call (enforced while each one runs, see autograder.rules); the lab
+#: text states the rule. Constants such as R.I_EYE and R.REACH_ELBOW are data, not calls, and stay allowed.
+FORBIDDEN_CALLS = {
+    "*": ("course.models",),
+}
+
 #: The lab's controller runs every 5 ms (200 Hz).
 CONTROL_PERIOD = 5
 
