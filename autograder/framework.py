@@ -26,7 +26,7 @@ __all__ = [
     "StudentError", "MissingFunction", "NotYetDone", "StudentException", "CallTimeout", "WrongType",
     "ForbiddenCall", "ChangedInput",
     "CheckFailed", "expect_close", "expect_equal", "expect_true", "fail",
-    "format_value", "format_inputs", "note_call", "check_rng", "run_check", "run_checks", "hidden_context",
+    "format_value", "format_inputs", "note_call", "rule_broken", "check_rng", "run_check", "run_checks", "hidden_context",
 ]
 
 
@@ -214,8 +214,36 @@ class CheckFailed(AssertionError):
 _HIDDEN = contextvars.ContextVar("autograder_hidden_check", default=False)
 # Graded functions that broke their lab's rule during the running run_checks: {function: message}.
 _VIOLATIONS = contextvars.ContextVar("autograder_rule_violations", default=None)
+# The functions the running check grades (None outside a check).
+_CHECK_FUNCTIONS = contextvars.ContextVar("autograder_check_functions", default=None)
 # The student function called last inside the running check, so messages can name it.
 _LAST_CALL = contextvars.ContextVar("autograder_last_call", default=None)
+
+
+def rule_broken(function, message):
+    """Record that graded function ``function`` broke its lab's rule (see :mod:`autograder.rules`).
+
+    The function then scores 0 on all of its checks (:func:`run_checks`). Raised at once as
+    :class:`ForbiddenCall` when the running check grades that function; a check of another
+    function that merely uses it goes on with the value it returned.
+
+    Parameters
+    ----------
+    function : str
+    message : str
+        Names the rule and the call.
+
+    Raises
+    ------
+    ForbiddenCall
+        When the running check exercises ``function`` (or no check is running).
+    """
+    violations = _VIOLATIONS.get()
+    if violations is not None:
+        violations.setdefault(function, message)
+    graded = _CHECK_FUNCTIONS.get()
+    if graded is None or function in graded:
+        raise ForbiddenCall(function, message)
 
 
 def note_call(name):
@@ -612,6 +640,7 @@ def run_check(fn, student, *, lab, student_id):
     t0 = time.perf_counter()
     token = _HIDDEN.set(spec.hidden)
     call_token = _LAST_CALL.set(None)
+    functions_token = _CHECK_FUNCTIONS.set(spec.functions)
     limit = getattr(student, "set_call_timeout", None)
     if limit is not None:
         limit(spec.timeout)
@@ -623,7 +652,7 @@ def run_check(fn, student, *, lab, student_id):
     except StudentError as exc:
         passed, status, message = False, exc.kind, _student_error_message(exc)
         if isinstance(exc, ForbiddenCall) and _VIOLATIONS.get() is not None:
-            _VIOLATIONS.get().setdefault(exc.function, message)
+            _VIOLATIONS.get().setdefault(exc.function, exc.detail)
     except Exception as exc:  # a bug in the check itself must not look like the student's fault
         passed, status = False, "check error"
         message = (f"The check itself failed ({type(exc).__name__}); this is not your fault, "
@@ -631,6 +660,7 @@ def run_check(fn, student, *, lab, student_id):
     finally:
         _HIDDEN.reset(token)
         _LAST_CALL.reset(call_token)
+        _CHECK_FUNCTIONS.reset(functions_token)
     return {
         "name": spec.name, "functions": list(spec.functions), "hidden": spec.hidden,
         "points": spec.points if passed else 0.0, "max_points": spec.points, "passed": passed,

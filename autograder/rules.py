@@ -119,6 +119,15 @@ def _import_prefix(pattern):
     raise LookupError(f"{DECLARATION}: no module for {pattern!r}")
 
 
+def _import_all(package):
+    """Import every submodule of a forbidden package now, so that an ``import`` inside a graded
+    function finds it loaded and runs none of its module-level code under the watch."""
+    import pkgutil
+
+    for info in pkgutil.walk_packages(package.__path__, package.__name__ + "."):
+        importlib.import_module(info.name)
+
+
 def _functions_of(obj):
     """The plain functions behind a function, method, property or class (its members)."""
     if isinstance(obj, (staticmethod, classmethod)):
@@ -157,6 +166,8 @@ class _Resolved:
                 path = getattr(obj, "__file__", None)
                 if not path:
                     raise LookupError(f"{DECLARATION}: {pattern!r} is a module without a file")
+                if hasattr(obj, "__path__"):
+                    _import_all(obj)
                 # code carries the path it was imported by; the resolved path covers a copy loaded by its real name
                 for variant in dict.fromkeys((os.path.abspath(path), _real(path))):
                     if os.path.basename(variant) == "__init__.py":
@@ -210,10 +221,37 @@ _HOOKED = weakref.WeakSet()  # the watchers the process's one audit hook reports
 
 def _audit(event, args):
     message = _ESCAPES.get(event)
-    if message is None and event != "_thread.start_new_thread":
+    if message is None:
         return
     for watcher in list(_HOOKED):
         watcher._on_audit(event, message)
+
+
+def _guard_threads():
+    """Route every new thread through a check (Python 3.11 has no audit event for starting one).
+
+    A thread started by ``threading`` while a graded function runs gets the watcher's tracer from
+    ``threading.settrace``; any other thread would run unwatched, so starting one breaks the rule.
+    Installed once, before the student's code runs, so the student's references are the guarded ones.
+    """
+    import _thread
+
+    original = _thread.start_new_thread
+    if getattr(original, "_autograder_guard", False):
+        return
+
+    def start_new_thread(function, args, kwargs=None):
+        for watcher in list(_HOOKED):
+            if watcher._active:
+                caller = sys._getframe(1).f_code
+                if caller is not _THREAD_START or threading._trace_hook is not watcher._tracer:
+                    watcher._record("started a thread the rule watcher cannot follow")
+        return original(function, args) if kwargs is None else original(function, args, kwargs)
+
+    start_new_thread._autograder_guard = True
+    _thread.start_new_thread = start_new_thread
+    _thread.start_new = start_new_thread
+    threading._start_new_thread = start_new_thread
 
 
 class Watcher:
@@ -252,9 +290,10 @@ class Watcher:
         self.violation = None
         self._tracer = self._make_tracer()
         with _HOOK_LOCK:
-            if not _HOOKED and not getattr(sys, "_autograder_audit", False):
+            if not getattr(sys, "_autograder_audit", False):
                 sys.addaudithook(_audit)
                 sys._autograder_audit = True
+                _guard_threads()
             _HOOKED.add(self)
 
     def _make_tracer(self):
@@ -284,10 +323,6 @@ class Watcher:
 
     def _on_audit(self, event, message):
         if not self._active:
-            return
-        if event == "_thread.start_new_thread":
-            if threading._trace_hook is not self._tracer or sys._getframe(2).f_code is not _THREAD_START:
-                self._record("started a thread the rule watcher cannot follow")
             return
         if event == "sys.settrace" and threading.current_thread() is not self._thread:
             return  # a thread started by the function installs the watcher's own tracer

@@ -364,6 +364,8 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
     Returns
     -------
     (str, object)
+        For ``"forbidden"`` the object is ``{"message": text, "then": [status, value]}``: the broken
+        rule, and what the call gave otherwise (see :func:`autograder.framework.rule_broken`).
     """
     fn = namespace.get(name)
     if fn is None:
@@ -381,9 +383,7 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
     try:
         with _alarm(timeout):
             value = watcher.run(name, forbid, fn, args, kwargs) if forbid else fn(*args, **kwargs)
-            broken = watcher.violation if forbid else None
-            if broken is None:
-                tree = plain.to_plain(value)
+            tree = plain.to_plain(value)
     except _Timeout:
         outcome = "timeout", f"no result after {timeout:g} s (an endless loop, or a very slow computation?)"
     except plain.PlainError as exc:
@@ -394,17 +394,19 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
         outcome = "exception", f"it called sys.exit({exc.code!r})"
     except BaseException as exc:
         outcome = "exception", _describe_exception(exc)
-    if forbid and watcher.violation is not None:  # a broken rule outranks whatever the call did after it
-        return "forbidden", str(watcher.violation)
-    if outcome is not None:
-        return outcome
-    changed = _changed_arguments(fn, before, args, kwargs)
-    if changed:
-        return "changed its input", (
-            f"it changed its argument{'s' if len(changed) > 1 else ''} {', '.join(changed)} in place, so the caller's "
-            "value changed too (in your notebook every later cell would see the changed value); work on a copy "
-            "instead, e.g. np.array(x, dtype=float) or dict(params).")
-    return "ok", tree
+    if outcome is None:
+        changed = _changed_arguments(fn, before, args, kwargs)
+        if changed:
+            outcome = "changed its input", (
+                f"it changed its argument{'s' if len(changed) > 1 else ''} {', '.join(changed)} in place, so the "
+                "caller's value changed too (in your notebook every later cell would see the changed value); work "
+                "on a copy instead, e.g. np.array(x, dtype=float) or dict(params).")
+        else:
+            outcome = "ok", tree
+    if forbid and watcher.violation is not None:
+        # the rule costs this function's checks; what the call returned still serves checks of other functions
+        return "forbidden", {"message": str(watcher.violation), "then": list(outcome)}
+    return outcome
 
 
 def _changed_arguments(fn, before, args, kwargs):
@@ -464,6 +466,9 @@ class NamespaceStudent:
         framework.note_call(name)
         status, value = call_function(self.namespace, name, args, kwargs, self.timeout, watcher=self.watcher,
                                       forbid=self.rules.patterns_for(name))
+        if status == "forbidden":
+            framework.rule_broken(name, value["message"])
+            status, value = value["then"]
         if status != "ok":
             raise_for(name, status, value)
         try:

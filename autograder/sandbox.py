@@ -410,6 +410,10 @@ class Session:
             raise self._die("the notebook's process sent malformed data") from None
         if msg.get("op") != "result" or not isinstance(msg.get("status"), str):
             raise self._die("the notebook's process sent something unexpected")
+        if msg.get("forbidden"):
+            from autograder import framework
+
+            framework.rule_broken(name, str(msg["forbidden"])[:600])  # raises when the running check grades it
         if msg["status"] == "ok":
             return "ok", msg.get("value")
         if msg["status"] == "check error":  # the grader's own mistake: never the student's fault
@@ -469,6 +473,13 @@ def zygote_main():
             __import__(name)
         except Exception:
             pass
+    try:  # every lab forbids course.models in graded functions: its modules are loaded once, here
+        from autograder.rules import _import_all
+        import course.models
+
+        _import_all(course.models)
+    except Exception:
+        pass
     try:
         import matplotlib.pyplot as plt
 
@@ -836,7 +847,11 @@ def _serve(sock, features):
                                                  watcher=watcher, forbid=forbid)
         if os.getpid() != me:
             os._exit(0)
-        reply = {"op": "result", "status": status}
+        reply = {"op": "result"}
+        if status == "forbidden":  # the broken rule, then what the call gave
+            reply["forbidden"] = value["message"]
+            status, value = value["then"]
+        reply["status"] = status
         if status == "ok":
             reply["value"] = value
         else:
