@@ -87,7 +87,13 @@ def main(argv=None):
     parser.add_argument("-n", type=int, default=40, help="number of submissions")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     parser.add_argument("--no-bwrap", action="store_true")
+    parser.add_argument("--no-rules", action="store_true",
+                        help="grade without the lab rules' watcher (to measure its cost; see rules_cost.py)")
     args = parser.parse_args(argv)
+    if args.no_rules:
+        from autograder import rules
+
+        rules.LabRules.of = classmethod(lambda cls, module: cls())
     root, lab = (args.root.resolve(), args.lab) if args.root else (pick_lab(ROOT) if not args.lab else (ROOT, args.lab))
     released, _solution = synth.load_lab(root, lab)
     nb_name = next(iter(sorted((root / "labs" / lab).glob("*.ipynb")))).name
