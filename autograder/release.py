@@ -25,7 +25,8 @@ __all__ = ["lab_names", "generate_lab", "public_checks_source", "release", "buil
            "ReleaseError"]
 
 # autograder modules a student needs for check() in a notebook (the sandbox and batch grader stay home)
-STUDENT_AUTOGRADER_FILES = ("__init__.py", "framework.py", "plain.py", "runner.py", "notebook.py", "pytest_plugin.py")
+STUDENT_AUTOGRADER_FILES = ("__init__.py", "framework.py", "plain.py", "rules.py", "runner.py", "notebook.py",
+                            "pytest_plugin.py")
 BUNDLE_TOP_FILES = ("README.md", "pyproject.toml", "requirements.lock", "requirements.in")
 INSTRUCTOR_ONLY = ("course/nbgrader_config.py", "course/commands/release.py", "course/commands/grade.py",
                    "course/commands/check.py")

@@ -392,3 +392,27 @@ def closed_loop_tf(num_G, den_G, num_H, den_H):
     _expect_lab1_delegation(bad)
     tf = [r for r in off["checks"] if r["functions"] == ["closed_loop_tf"]]
     assert all(r["status"] == "forbidden" and "switched off the rule watcher" in r["message"] for r in tf), tf
+
+
+
+def test_the_student_bundle_carries_what_check_imports():
+    """check() in the released bundle needs autograder.rules: every autograder module the bundle's
+    modules import is in the bundle (read from their imports, without building a bundle)."""
+    import ast
+
+    from autograder import release
+
+    shipped = {name[: -len(".py")] for name in release.STUDENT_AUTOGRADER_FILES}
+    package = ROOT / "autograder"
+    for name in shipped:
+        tree = ast.parse((package / f"{name}.py").read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("autograder"):
+                wanted = [node.module.split(".")[1]] if "." in node.module else [a.name for a in node.names]
+            elif isinstance(node, ast.Import):
+                wanted = [a.name.split(".")[1] for a in node.names if a.name.startswith("autograder.")]
+            else:
+                continue
+            for module in wanted:
+                assert module in shipped or module == "checks", f"{name}.py imports autograder.{module}"
+    assert "rules" in shipped
