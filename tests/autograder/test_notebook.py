@@ -100,7 +100,8 @@ def test_call_function_kinds():
     assert runner.call_function(ns, "weird", (), {})[0] == "wrong type"
     assert runner.call_function(ns, "slow", (), {}, timeout=0.2)[0] == "timeout"
     args = [[1, 2]]
-    assert runner.call_function(ns, "mutate", args, {}) == ("ok", 3)
+    kind, detail = runner.call_function(ns, "mutate", args, {})
+    assert kind == "changed its input" and "argument a in place" in detail  # issue 14: reported, not hidden
     assert args == [[1, 2]]  # the grader's inputs are copied before the student sees them
 
 
