@@ -242,7 +242,7 @@ def _guard_threads():
 
     def start_new_thread(function, args, kwargs=None):
         for watcher in list(_HOOKED):
-            if watcher._active:
+            if watcher._active and watcher._watched_here():
                 caller = sys._getframe(1).f_code
                 if caller is not _THREAD_START or threading._trace_hook is not watcher._tracer:
                     watcher._record("started a thread the rule watcher cannot follow")
@@ -321,12 +321,14 @@ class Watcher:
             "; graded functions must run in the calling thread with the rule watcher on"
         self.violation = Violation(f"{self._function} {what}{tail}{rule}")
 
+    def _watched_here(self):
+        """True in the thread running the graded function and in the threads it started."""
+        return threading.current_thread() is self._thread or sys.gettrace() is self._tracer
+
     def _on_audit(self, event, message):
-        if not self._active:
-            return
-        if event == "sys.settrace" and threading.current_thread() is not self._thread:
-            return  # a thread started by the function installs the watcher's own tracer
-        self._record(message)
+        # a thread started by the function installs the watcher's own tracer: it is not watched yet
+        if self._active and self._watched_here():
+            self._record(message)
 
     def run(self, function, patterns, fn, args, kwargs):
         """Call ``fn(*args, **kwargs)`` as graded function ``function`` with ``patterns`` forbidden.
