@@ -26,7 +26,8 @@ __all__ = [
     "StudentError", "MissingFunction", "NotYetDone", "StudentException", "CallTimeout", "WrongType",
     "ForbiddenCall", "ChangedInput",
     "CheckFailed", "expect_close", "expect_equal", "expect_true", "fail",
-    "format_value", "format_inputs", "note_call", "rule_broken", "check_rng", "run_check", "run_checks", "hidden_context",
+    "format_value", "format_inputs", "note_call", "rule_broken", "check_rng", "run_check", "run_checks",
+    "hidden_context",
 ]
 
 

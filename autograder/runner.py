@@ -384,10 +384,12 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
         with _alarm(timeout):
             value = watcher.run(name, forbid, fn, args, kwargs) if forbid else fn(*args, **kwargs)
             tree = plain.to_plain(value)
+            changed = _changed_arguments(fn, before, args, kwargs)  # under the alarm: student objects now
     except _Timeout:
         outcome = "timeout", f"no result after {timeout:g} s (an endless loop, or a very slow computation?)"
     except plain.PlainError as exc:
-        outcome = "wrong type", f"it returned {exc}; return numbers, arrays, lists, a control system or a sympy expression."
+        outcome = "wrong type", (f"it returned {exc}; return numbers, arrays, lists, a control system or a sympy "
+                                 "expression.")
     except NotImplementedError as exc:
         outcome = "not yet done", _describe_exception(exc)
     except SystemExit as exc:
@@ -395,7 +397,6 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
     except BaseException as exc:
         outcome = "exception", _describe_exception(exc)
     if outcome is None:
-        changed = _changed_arguments(fn, before, args, kwargs)
         if changed:
             outcome = "changed its input", (
                 f"it changed its argument{'s' if len(changed) > 1 else ''} {', '.join(changed)} in place, so the "
@@ -415,10 +416,10 @@ def _changed_arguments(fn, before, args, kwargs):
         return []
     try:
         after = plain.to_plain([args, kwargs])
-    except plain.PlainError:
+        if after == before:
+            return []
+    except Exception:  # an argument replaced by something that is not plain data: it changed
         after = None
-    if after == before:
-        return []
     try:
         names = list(inspect.signature(fn).parameters)
     except (TypeError, ValueError):

@@ -131,8 +131,8 @@ def read_submission_file(base, relpath, *, limit=64 << 20):
                 nxt = os.open(name, flags, dir_fd=fd)
             except OSError as exc:
                 if exc.errno in (errno.ELOOP, errno.ENOTDIR, errno.ENXIO, errno.EMLINK):
-                    _refuse(shown if last else f"the folder {shown}", "a symbolic link or special file (it changed while "
-                            "being read)")
+                    _refuse(shown if last else f"the folder {shown}",
+                            "a symbolic link or special file (it changed while being read)")
                 raise
             os.close(fd)
             fd = nxt
