@@ -489,6 +489,10 @@ def zygote_main():
 
         runner.read_notebook(b'{"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": '
                              b'[{"cell_type": "code", "source": "", "metadata": {}, "outputs": [], "execution_count": null}]}')
+        # an old-format notebook goes through nbformat: import and warm it here, not in each child's first seconds
+        runner.read_notebook(b'{"nbformat": 3, "nbformat_minor": 0, "metadata": {}, "worksheets": [{"metadata": {}, '
+                             b'"cells": [{"cell_type": "code", "input": "", "language": "python", "metadata": {}, '
+                             b'"outputs": []}]}]}')
     except Exception:
         pass
     gc.collect()
