@@ -300,10 +300,13 @@ class Watcher:
         cache, classify = self._cache, self._resolved.classify
 
         def tracer(frame, event, arg):
+            # keyed by id: hashing a code object hashes its bytecode and constants, on every call; the
+            # entry keeps the code alive, so its id is not reused
             code = frame.f_code
-            hits = cache.get(code)
-            if hits is None:
-                hits = cache[code] = classify(code) or _NONE
+            entry = cache.get(id(code))
+            if entry is None or entry[0] is not code:
+                entry = cache[id(code)] = (code, classify(code) or _NONE)
+            hits = entry[1]
             if hits and self._active and self.violation is None:
                 for pattern in self._active:
                     if pattern in hits:
