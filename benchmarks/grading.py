@@ -144,8 +144,27 @@ def run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, tag):
     return {sid: r["score"] for sid, r in res.items()}, seconds, {r["sandbox"] for r in res.values()}, memory
 
 
+<<<<<<< HEAD
 def bench_lab(root, lab, n, jobs, use_bwrap):
     """Grade ``n`` synthetic submissions of ``lab`` with both graders; return a result row (dict)."""
+=======
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--lab", default=None)
+    parser.add_argument("--root", type=Path, default=None)
+    parser.add_argument("-n", type=int, default=40, help="number of submissions")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
+    parser.add_argument("--no-bwrap", action="store_true")
+    parser.add_argument("--no-rules", action="store_true",
+                        help="grade without the lab rules' watcher (to measure its cost; see rules_cost.py)")
+    args = parser.parse_args(argv)
+    if args.no_rules:
+        from autograder import rules
+
+        rules.LabRules.of = classmethod(lambda cls, module: cls())
+    root, lab = (args.root.resolve(), args.lab) if args.root else (pick_lab(ROOT) if not args.lab else (ROOT, args.lab))
+    released, _solution = synth.load_lab(root, lab)
+>>>>>>> rules
     nb_name = next(iter(sorted((root / "labs" / lab).glob("*.ipynb")))).name
     subs = synth.standard_variants(root, lab, n)
     print(f"lab {lab} ({root}), {len(subs)} submissions, {jobs} jobs, bwrap: "
