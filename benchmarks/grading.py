@@ -25,19 +25,24 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from autograder import batch, release, synth  # noqa: E402
+from autograder import batch, synth  # noqa: E402
 from autograder.sandbox import Limits, bwrap_path  # noqa: E402
+from course.layout import CourseLayout  # noqa: E402
 
 TOY = ROOT / "tests" / "autograder" / "fixtures" / "toycourse"
 
 
+def benchable_labs(root):
+    """The labs with a solution, a released notebook, checks and mutants, in natural order."""
+    layout = CourseLayout(root)
+    return [lab for lab in layout.lab_names() if layout.released_notebook(lab).is_file()
+            and layout.check_module(lab).is_file() and layout.mutant_files(lab)]
+
+
 def pick_lab(root):
-    """The first lab with a solution, a released notebook, checks and mutants; else the toy lab."""
-    for lab in release.lab_names(root):
-        if (root / "labs" / lab).is_dir() and (root / "autograder" / "checks" / f"{lab}.py").is_file() \
-                and any((root / "autograder" / "mutants" / lab).glob("*.py")):
-            return root, lab
-    return TOY, "toylab"
+    """The first lab :func:`benchable_labs` names; else the toy lab."""
+    labs = benchable_labs(root)
+    return (root, labs[0]) if labs else (TOY, "toylab")
 
 
 def nbgrader(args, cwd, env):
@@ -144,27 +149,8 @@ def run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, tag):
     return {sid: r["score"] for sid, r in res.items()}, seconds, {r["sandbox"] for r in res.values()}, memory
 
 
-<<<<<<< HEAD
 def bench_lab(root, lab, n, jobs, use_bwrap):
     """Grade ``n`` synthetic submissions of ``lab`` with both graders; return a result row (dict)."""
-=======
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--lab", default=None)
-    parser.add_argument("--root", type=Path, default=None)
-    parser.add_argument("-n", type=int, default=40, help="number of submissions")
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
-    parser.add_argument("--no-bwrap", action="store_true")
-    parser.add_argument("--no-rules", action="store_true",
-                        help="grade without the lab rules' watcher (to measure its cost; see rules_cost.py)")
-    args = parser.parse_args(argv)
-    if args.no_rules:
-        from autograder import rules
-
-        rules.LabRules.of = classmethod(lambda cls, module: cls())
-    root, lab = (args.root.resolve(), args.lab) if args.root else (pick_lab(ROOT) if not args.lab else (ROOT, args.lab))
-    released, _solution = synth.load_lab(root, lab)
->>>>>>> rules
     nb_name = next(iter(sorted((root / "labs" / lab).glob("*.ipynb")))).name
     subs = synth.standard_variants(root, lab, n)
     print(f"lab {lab} ({root}), {len(subs)} submissions, {jobs} jobs, bwrap: "
@@ -209,14 +195,18 @@ def main(argv=None):
     parser.add_argument("-n", type=int, default=40, help="number of submissions per lab")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     parser.add_argument("--no-bwrap", action="store_true")
+    parser.add_argument("--no-rules", action="store_true",
+                        help="grade without the lab rules' watcher (to measure its cost; see rules_cost.py)")
     args = parser.parse_args(argv)
+    if args.no_rules:
+        from autograder import rules
+
+        rules.LabRules.of = classmethod(lambda cls, module: cls())
     root = args.root.resolve() if args.root else ROOT
     if not args.lab:
         root, labs = pick_lab(root)[0], [pick_lab(root)[1]]
     elif args.lab == ["all"]:
-        labs = [lab for lab in release.lab_names(root) if (root / "labs" / lab).is_dir()
-                and (root / "autograder" / "checks" / f"{lab}.py").is_file()
-                and any((root / "autograder" / "mutants" / lab).glob("*.py"))]
+        labs = benchable_labs(root)
     else:
         labs = args.lab
     use_bwrap = False if args.no_bwrap else None
