@@ -4,7 +4,7 @@ from __future__ import annotations
 import contextlib
 import traceback
 
-__all__ = ["pending"]
+__all__ = ["pending", "being_graded"]
 
 
 def _unfinished_function(exc):
@@ -42,3 +42,26 @@ def pending(what="this cell"):
         name = _unfinished_function(exc)
         target = f"{name}()" if name else "a function"
         print(f"({what} is waiting for {target}, which is not written yet: {exc})")
+
+
+def being_graded():
+    """Return True while the autograder executes the notebook (no one watches its figures then).
+
+    Cells use it to skip work that only draws, such as an animation; everything a check needs
+    still runs.
+
+    Returns
+    -------
+    bool
+        True when the ``AUTOGRADER_GRADING`` environment variable is set by the grader.
+
+    Examples
+    --------
+    >>> import os
+    >>> os.environ.pop("AUTOGRADER_GRADING", None) and None
+    >>> being_graded()
+    False
+    """
+    import os
+
+    return bool(os.environ.get("AUTOGRADER_GRADING"))
