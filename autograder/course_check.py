@@ -7,6 +7,8 @@ For one lab it verifies that
 * the released notebook runs top to bottom without an error and scores zero;
 * every mutant (``autograder/mutants/<lab>/*.py``, appended as a last code cell to the solution)
   loses points, and names the checks that caught it;
+* every correct alternative (``autograder/alternatives/<lab>/*.py``, same file format with
+  ``ALTERNATIVE = "name"`` instead of ``MUTATES``) still scores full marks;
 * ``labs/<lab>/`` is byte-identical to what ``course release`` generates now.
 """
 from __future__ import annotations
@@ -22,7 +24,7 @@ from pathlib import Path
 
 from autograder import framework, runner
 
-__all__ = ["Mutant", "read_mutant", "check_lab", "format_report"]
+__all__ = ["Mutant", "read_mutant", "Alternative", "read_alternative", "check_lab", "format_report"]
 
 
 class Mutant:
@@ -36,6 +38,32 @@ class Mutant:
         return self.path.stem
 
 
+def _read_replacement(path, marker, kind):
+    """``(summary, function names, source)`` of a mutant or alternative file (see :func:`read_mutant`)."""
+    path = Path(path)
+    source = path.read_text(encoding="utf-8")
+    tree = ast.parse(source, filename=str(path))
+    summary = ast.get_docstring(tree)
+    if not summary:
+        raise ValueError(f"{path.name}: a{'n' if kind[0] in 'aeiou' else ''} {kind} starts with a docstring "
+                         f"saying what the student {'got wrong' if kind == 'mutant' else 'did differently'}")
+    names = None
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == marker for t in node.targets):
+            if isinstance(node.value, ast.Constant) and isinstance(node.value.value, str):
+                names = (node.value.value,)
+            elif isinstance(node.value, (ast.Tuple, ast.List)) and node.value.elts and all(
+                    isinstance(e, ast.Constant) and isinstance(e.value, str) for e in node.value.elts):
+                names = tuple(e.value for e in node.value.elts)
+    if not names:
+        raise ValueError(f'{path.name}: {marker} = "function_name" is missing')
+    defined = {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+    for name in names:
+        if name not in defined:
+            raise ValueError(f"{path.name}: defines no function {name!r}")
+    return summary.splitlines()[0], names, source
+
+
 def read_mutant(path):
     """Read a mutant file: a module docstring, ``MUTATES = "name"`` and the replacement definition.
 
@@ -44,22 +72,90 @@ def read_mutant(path):
     ValueError
         When the docstring or ``MUTATES`` is missing, or no function of that name is defined.
     """
-    path = Path(path)
-    source = path.read_text(encoding="utf-8")
-    tree = ast.parse(source, filename=str(path))
-    summary = ast.get_docstring(tree)
-    if not summary:
-        raise ValueError(f"{path.name}: a mutant starts with a docstring saying what the student got wrong")
-    mutates = None
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "MUTATES" for t in node.targets):
-            if isinstance(node.value, ast.Constant) and isinstance(node.value.value, str):
-                mutates = node.value.value
-    if not mutates:
-        raise ValueError(f'{path.name}: MUTATES = "function_name" is missing')
-    if not any(isinstance(n, ast.FunctionDef) and n.name == mutates for n in tree.body):
-        raise ValueError(f"{path.name}: defines no function {mutates!r}")
-    return Mutant(path, summary.splitlines()[0], mutates, source)
+    summary, names, source = _read_replacement(path, "MUTATES", "mutant")
+    return Mutant(path, summary, names[0], source)
+
+
+class Alternative:
+    """A correct version of graded functions (one file in ``autograder/alternatives/<lab>/``).
+
+    A student may solve a task another way than the reference solution (another library, a closed
+    form instead of a search, another return container the lab text allows); such a version must
+    score full marks, and ``course check`` proves it does.
+    """
+
+    def __init__(self, path, summary, replaces, source):
+        self.path, self.summary, self.replaces, self.source = Path(path), summary, tuple(replaces), source
+
+    @property
+    def name(self):
+        return self.path.stem
+
+
+def read_alternative(path):
+    """Read an alternative: a module docstring, ``ALTERNATIVE = "name"`` (or a tuple of names), the definitions.
+
+    Parameters
+    ----------
+    path : str or Path
+        A file ``autograder/alternatives/<lab>/<name>.py``.
+
+    Returns
+    -------
+    Alternative
+
+    Raises
+    ------
+    ValueError
+        When the docstring or ``ALTERNATIVE`` is missing, or a named function is not defined.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> p = Path(tempfile.mkdtemp()) / "closed_form.py"
+    >>> _ = p.write_text("'''Closed form instead of a search.'''\\nALTERNATIVE = 'f'\\ndef f():\\n    return 1\\n")
+    >>> read_alternative(p).replaces
+    ('f',)
+    """
+    summary, names, source = _read_replacement(path, "ALTERNATIVE", "alternative")
+    return Alternative(path, summary, names, source)
+
+
+def _replacement_paths(root, kind, lab):
+    folder = Path(root) / "autograder" / kind / lab
+    return sorted(p for p in folder.glob("*.py") if not p.name.startswith("_")) if folder.is_dir() else []
+
+
+def _check_alternatives(root, lab, module, sol_nb, sol_path, ns, score, total, violations, cell_timeout,
+                        student_id="course-check"):
+    """Append each alternative to the executed solution, grade with every check; it must lose nothing."""
+    entries = []
+    for path in _replacement_paths(root, "alternatives", lab):
+        try:
+            alt = read_alternative(path)
+        except (ValueError, SyntaxError) as exc:
+            violations.append(f"alternative {path.name}: {exc}")
+            continue
+        snapshot = dict(ns)
+        try:
+            with _environment(root, lab, sol_path.parent):
+                a_errors = runner.execute_cells([(len(sol_nb.cells), alt.source)], ns, cell_timeout=cell_timeout)
+                results = framework.run_checks(module, runner.NamespaceStudent(ns), lab=lab, student_id=student_id)
+        finally:
+            ns.clear()
+            ns.update(snapshot)
+        a_score = sum(r["points"] for r in results)
+        lost = [r for r in results if not r["passed"]]
+        entries.append({"name": alt.name, "replaces": list(alt.replaces), "summary": alt.summary, "score": a_score,
+                        "failed": [r["name"] for r in lost], "cell_errors": a_errors})
+        if a_errors:
+            violations.append(f"alternative {alt.name}: its cell raised {a_errors[0]['error']}")
+        for r in lost:
+            violations.append(f"alternative {alt.name} ({alt.summary}) is correct but fails {r['name']} "
+                              f"({r['status']}): {r['message']}")
+        if not lost and a_score < score:
+            violations.append(f"alternative {alt.name} scores {a_score:g}/{total:g}, less than the solution")
+    return entries
 
 
 def _test_cell_functions(nb):
@@ -114,7 +210,7 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
     Returns
     -------
     dict
-        ``lab, ok, violations (list of str), warnings, solution, released, mutants, seconds``.
+        ``lab, ok, violations (list of str), warnings, solution, released, mutants, alternatives, seconds``.
     """
     t0 = time.perf_counter()
     root = Path(root).resolve()
@@ -166,8 +262,7 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
         if not r["passed"]:
             violations.append(f"solution fails {r['name']} ({r['status']}): {r['message']}")
     # --- mutants lose points (each appended as a last cell of the solution)
-    mutant_dir = root / "autograder" / "mutants" / lab
-    mutant_paths = sorted(p for p in mutant_dir.glob("*.py") if not p.name.startswith("_")) if mutant_dir.is_dir() else []
+    mutant_paths = _replacement_paths(root, "mutants", lab)
     if len(mutant_paths) < 3:
         notes.append(f"{len(mutant_paths)} mutant(s); the course asks for at least three per lab")
     for path in mutant_paths:
@@ -203,6 +298,9 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
             violations.append(f"mutant {mutant.name} ({mutant.summary}) is not caught: it still scores {m_score:g}/{total:g}")
         if crashed:
             violations.append(f"mutant {mutant.name}: check(s) {', '.join(crashed)} crashed instead of failing with a message")
+    # --- correct alternatives keep full marks
+    report["alternatives"] = _check_alternatives(root, lab, module, sol_nb, sol_path, ns, score, total, violations,
+                                                 cell_timeout)
     # --- the released notebook runs and scores zero
     lab_dir = root / "labs" / lab
     released_path = lab_dir / sol_path.name
@@ -259,6 +357,9 @@ def format_report(report):
     for m in report.get("mutants", []):
         caught = ", ".join(m["caught_by"]) or "nothing"
         lines.append(f"  mutant {m['name']} [{m['mutates']}] -> {m['score']:g}; caught by {caught}")
+    for a in report.get("alternatives", []):
+        verdict = "full marks" if not a["failed"] else "LOSES " + ", ".join(a["failed"])
+        lines.append(f"  alternative {a['name']} [{', '.join(a['replaces'])}] -> {a['score']:g}; {verdict}")
     for w in report.get("warnings", []):
         lines.append(f"  warning: {w}")
     for v in report.get("violations", []):

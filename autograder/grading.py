@@ -130,7 +130,7 @@ class Grader:
         self.limits = limits or Limits()
         self.jobs = max(1, int(jobs or os.cpu_count() or 1))
         hide = [self.root / "solutions", self.root / "autograder" / "checks", self.root / "autograder" / "mutants",
-                self.root / ".git", self.root / "gradebook.db"] + [Path(h) for h in hide]
+                self.root / "autograder" / "alternatives", self.root / ".git", self.root / "gradebook.db"] + [Path(h) for h in hide]
         self._owns_sandbox = sandbox is None
         # the zygote starts first: its imports run while this process loads the checks
         self.sandbox = sandbox or Sandbox(labs_dir=self.root / "labs" / lab, hide=hide, use_bwrap=use_bwrap)

@@ -14,7 +14,7 @@ expected values stay in the grader. Killing A kills B (parent-death signal), and
 kills every process left in the namespace, so nothing outlives a submission.
 
 bubblewrap gives the zygote a read-only system (``/usr``, ``/etc``, the Python installation,
-the course packages), no network, and no instructor files: solutions, checks, mutants,
+the course packages), no network, and no instructor files: solutions, checks, mutants, alternatives,
 submissions and the output folder are simply not mounted. Without ``bwrap`` the zygote runs
 directly and only the resource limits (plus namespaces, when the grader runs as root) apply;
 the ``sandbox`` field of every result says which.
@@ -220,7 +220,8 @@ class Sandbox:
         package_root = Path(__file__).resolve().parent.parent
         course_dirs = [package_root / n for n in ("course", "sim", "autograder")]
         hide = list(hide) + [package_root / "autograder" / "checks", package_root / "autograder" / "mutants",
-                             package_root / "solutions", package_root / ".git", package_root / "gradebook.db"]
+                             package_root / "autograder" / "alternatives", package_root / "solutions",
+                             package_root / ".git", package_root / "gradebook.db"]
         python = _venv_python()
         code = "import sys; sys.path.insert(0, %r); from autograder.sandbox import zygote_main; zygote_main()" % str(package_root)
         # the grader's pid is the last argument only so that tools can tell whose zygote this is
