@@ -149,6 +149,11 @@ _EDGE_IMAGES = (
 # the student's pieces, wrapped so that a wrong shape fails with a message (not a crash)
 # ---------------------------------------------------------------------------------------------
 
+def _is_real_number(value):
+    """A real scalar of any kind (Python, numpy float32/float64, integer); not a bool."""
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+
+
 def _student_pieces(student):
     def pd(kp, kd, ref, q, qd):
         tau = student.call("pd_torque", kp, kd, ref, q, qd)
@@ -160,7 +165,7 @@ def _student_pieces(student):
 
     def eye_error(image):
         e = student.call("eye_angle_error", image)
-        if e is not None and not (isinstance(e, (int, float)) and math.isfinite(e)):
+        if e is not None and not (_is_real_number(e) and math.isfinite(e)):
             fail(f"eye_angle_error must return a float (rad) or None, got {e!r}", function="eye_angle_error")
         return e
 
@@ -291,8 +296,8 @@ def _expect_eye_error(student, image, inputs):
         expect_true(got is None, f"no ball pixel in the image: return None, got {got!r}", what="angular error",
                     inputs=inputs, function="eye_angle_error")
         return
-    if got is None or isinstance(got, bool) or not isinstance(got, (int, float)):
-        fail(f"expected the angle in radians as a float, got {got!r}", what="angular error of the ball",
+    if not _is_real_number(got):
+        fail(f"expected the angle in radians as a number (float, or a numpy float), got {got!r}", what="angular error of the ball",
              inputs=inputs, function="eye_angle_error")
     expect_close(got, expected, rtol=0, atol=RTOL,
                  what="angular error of the ball from the image centre (rad, within 1e-6 rad)",

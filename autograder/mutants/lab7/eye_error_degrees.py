@@ -1,0 +1,13 @@
+"""Mutant: the angle in degrees instead of radians."""
+MUTATES = "eye_angle_error"
+
+import math
+
+import numpy as np
+
+
+def eye_angle_error(image):
+    ball = np.flatnonzero(np.asarray(image) == 1)
+    if ball.size == 0:
+        return None
+    return math.degrees(math.atan2(ball.mean() + 0.5 - 64.0, 64.0))
