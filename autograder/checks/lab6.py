@@ -2,6 +2,39 @@
 
 The student's functions take the plant as a dict ``params`` with keys ``m, b, k, d_q, d_theta``
 (SI units) and use the convention ``u = -K x`` with ``x = [q, q', theta, theta']``.
+
+Precision
+---------
+A and B are compared to 1e-7 relative (float32 arithmetic passes); poles to 1e-6 relative (1e-4 for
+placed poles, whose sensitivity to the gains is large); gains to 1e-5 relative (the finger's gains
+come from an ill-conditioned system); responses to 1 % of each signal's range (an ODE solver at its
+default tolerances passes). Every listed mistake changes a result by far more.
+
+Input design (per graded function: what every student gets, and what is drawn per student)
+-------------------------------------------------------------------------------------------
+``flexible_joint_matrices``
+    Drawn: joints whose numbers are of similar size (every term of A matters), and the finger of
+    Table 12.1 with drawn stiffness and dampings (m and b 5000 apart). Fixed: an undamped link with a
+    damped motor (d_q = 0, catches swapped dampings and a damping on the wrong row) and m > b (a
+    heavy link: catches a division by the wrong inertia that m << b would hide).
+``placement_gains``
+    Drawn: similar-size joints with slow targets, the finger with fast targets; the two oscillators
+    always differ in frequency and damping ratio (catches xi1/xi2 swapped or shared). Fixed: a target
+    whose first oscillator is the slower one (omega1 < omega2). No repeated target poles: the lab
+    suggests control.place for comparison, which rejects repeated poles for a single input.
+``closed_loop_poles``
+    Drawn: gains of any sign (stable or not), LQR gains. Fixed: K = 0 (the open loop, a pole at
+    exactly 0) and gains on the motor states only.
+``perturbed_poles``
+    Drawn: +-5 to 30 % stiffness errors. Fixed: k_real = 2 k (far from the model) and k_real = k.
+``lqr_gains``
+    Drawn: diagonal Q over three decades, R over three decades; the finger with the thesis's Q.
+    Fixed: a Q with off-diagonal coupling (catches a Q rebuilt from its diagonal), R = 1e-4 and 1e2.
+``setpoint_response``
+    Drawn: positive and negative set points, evenly spaced times, LQR gains of drawn costs. Fixed: an
+    unevenly spaced time grid (catches a step taken from t[1] - t[0]).
+``worst_real_parts``
+    Drawn: sorted stiffness lists around the model's. Fixed: a single stiffness.
 """
 import numpy as np
 
@@ -69,14 +102,15 @@ def _check_matrices(student, params):
         fail("expected a pair (A, B)", what="state-space matrices", inputs=inputs)
     A, B = got
     plant = _plant(params)
-    expect_close(np.asarray(A, dtype=float), plant.A, rtol=1e-9, atol=1e-12,
-                 what="A for the state [q, q', theta, theta'] (4 x 4)", inputs=inputs,
+    expect_close(np.asarray(A, dtype=float), plant.A, rtol=1e-7, atol=1e-12 * float(np.abs(plant.A).max()),
+                 what="A for the state [q, q', theta, theta'] (4 x 4, within 1e-7 relative)", inputs=inputs,
                  hint="Row 2 is the link's acceleration (divide by m), row 4 the motor's (divide by b); "
                       "the spring pulls each inertia towards the other.")
     B = np.asarray(B, dtype=float)
     if B.size != 4:
         fail(f"expected B with 4 entries (shape (4, 1)), got shape {B.shape}", what="input matrix B", inputs=inputs)
-    expect_close(B.reshape(4, 1), plant.B, rtol=1e-9, atol=1e-12, what="B (4 x 1): the torque acts on the motor",
+    expect_close(B.reshape(4, 1), plant.B, rtol=1e-7, atol=1e-12 * float(np.abs(plant.B).max()),
+                 what="B (4 x 1): the torque acts on the motor",
                  inputs=inputs, hint="The torque u enters b theta'' = ... + u, so its entry is divided by b.")
 
 
@@ -85,10 +119,17 @@ def test_matrices_public(student, rng):
     _check_matrices(student, _moderate_params(rng))
 
 
+#: Joints every student gets: an undamped link on a damped motor, and a link heavier than its motor.
+_EDGE_PARAMS = ({"m": 0.3, "b": 0.12, "k": 25.0, "d_q": 0.0, "d_theta": 0.4},
+                {"m": 2.5, "b": 0.2, "k": 40.0, "d_q": 0.15, "d_theta": 0.05})
+
+
 @check("flexible_joint_matrices", points=2, hidden=True)
 def test_matrices_hidden(student, rng):
     _check_matrices(student, _moderate_params(rng))
     _check_matrices(student, _finger_params(rng))
+    for params in _EDGE_PARAMS:
+        _check_matrices(student, dict(params))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -124,6 +165,10 @@ def test_placement_hidden(student, rng):
     K = _as_vector(got, 4, "pole-placement gains K", inputs)
     expected = _plant(params).pole_placement_gains(**target)
     expect_close(K, expected, what="gains K of u = -K x for a finger-like joint", inputs=inputs, **_gains_tol(expected))
+    # the first oscillator may be the slower one
+    target = _target(rng)
+    target["omega1"], target["omega2"] = target["omega2"], target["omega1"]
+    _check_placement(student, dict(_EDGE_PARAMS[1]), target)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -157,15 +202,20 @@ def test_poles_hidden(student, rng):
         _check_poles(student, params, _random_gains(rng, params))
     params = _moderate_params(rng)
     _check_poles(student, params, [float(v) for v in _plant(params).lqr_gains(np.eye(4), 1.0)])
+    # the open loop (a pole at exactly 0) and gains on the motor states only
+    _check_poles(student, params, [0.0, 0.0, 0.0, 0.0])
+    _check_poles(student, params, [0.0, 0.0, float(rng.uniform(1.0, 5.0)), float(rng.uniform(0.1, 1.0))])
 
 
 # ---------------------------------------------------------------------------------------------
 # perturbed_poles(params, K, k_real) -> poles of the real plant under the design gains
 # ---------------------------------------------------------------------------------------------
 
-def _check_perturbed(student, params, target, rng):
+def _check_perturbed(student, params, target, rng, factor=None):
     K = [float(v) for v in _plant(params).pole_placement_gains(**target)]
-    k_real = float(params["k"] * (1.0 + rng.choice([-1.0, 1.0]) * rng.uniform(0.05, 0.3)))
+    if factor is None:
+        factor = 1.0 + rng.choice([-1.0, 1.0]) * rng.uniform(0.05, 0.3)
+    k_real = float(params["k"] * factor)
     inputs = {"params": params, "K": K, "k_real": k_real}
     got = student.call("perturbed_poles", params, K, k_real)
     poles = _as_vector(got, 4, "poles of the real plant", inputs)
@@ -184,6 +234,8 @@ def test_perturbed_public(student, rng):
 def test_perturbed_hidden(student, rng):
     for _ in range(2):
         _check_perturbed(student, _moderate_params(rng), _target(rng), rng)
+    _check_perturbed(student, _moderate_params(rng), _target(rng), rng, factor=2.0)
+    _check_perturbed(student, _moderate_params(rng), _target(rng), rng, factor=1.0)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -221,17 +273,28 @@ def test_lqr_hidden(student, rng):
     Q, R = _random_costs(rng)
     _check_lqr(student, _moderate_params(rng), Q, R)
     _check_lqr(student, _finger_params(rng), TABLE_13_1_Q, float(TABLE_13_1_R * 10 ** rng.uniform(-2, 2)))
+    # a coupled state cost (symmetric, positive definite) and input costs far from 1
+    L = rng.normal(size=(4, 4))
+    Q_coupled = L @ L.T + 0.1 * np.eye(4)
+    params = _moderate_params(rng)
+    _check_lqr(student, params, Q_coupled, 1e-4)
+    _check_lqr(student, params, Q_coupled, 1e2)
 
 
 # ---------------------------------------------------------------------------------------------
 # setpoint_response(params, K, q_des, t) -> (x, u)
 # ---------------------------------------------------------------------------------------------
 
-def _check_response(student, params, Q, R, q_des, t_end):
+def _check_response(student, params, Q, R, q_des, t_end, even=True):
     plant = _plant(params)
     K = [float(v) for v in plant.lqr_gains(Q, R)]
-    t = np.linspace(0.0, t_end, 201)
-    inputs = {"params": params, "K": K, "q_des": q_des, "t": f"linspace(0, {t_end:.4g}, 201)"}
+    if even:
+        t = np.linspace(0.0, t_end, 201)
+        grid = f"linspace(0, {t_end:.4g}, 201)"
+    else:       # denser at the start, where the response is fast
+        t = t_end * np.linspace(0.0, 1.0, 81) ** 2
+        grid = f"{t_end:.4g} * linspace(0, 1, 81)**2 (unevenly spaced)"
+    inputs = {"params": params, "K": K, "q_des": q_des, "t": grid}
     got = student.call("setpoint_response", params, K, q_des, t)
     if not (isinstance(got, (tuple, list)) and len(got) == 2):
         fail("expected a pair (x, u)", what="set-point response", inputs=inputs)
@@ -268,6 +331,8 @@ def test_response_hidden(student, rng):
     _check_response(student, _moderate_params(rng), Q, R, float(-rng.uniform(0.2, 1.0)), t_end=8.0)
     _check_response(student, _finger_params(rng), TABLE_13_1_Q, TABLE_13_1_R, float(rng.uniform(0.05, 0.2)),
                     t_end=0.4)
+    Q, R = _random_costs(rng)
+    _check_response(student, _moderate_params(rng), Q, R, float(rng.uniform(0.2, 1.0)), t_end=8.0, even=False)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -303,3 +368,4 @@ def test_worst_hidden(student, rng):
     params = _moderate_params(rng)
     K = [float(v) for v in _plant(params).pole_placement_gains(**_target(rng))]
     _check_worst(student, params, K, _k_values(params, rng, 6))
+    _check_worst(student, params, K, _k_values(params, rng, 1))
