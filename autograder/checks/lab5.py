@@ -1,4 +1,34 @@
-"""Checks of lab 5, "Tendon-driven finger": every expected value comes from course.models.tendon_finger."""
+"""Checks of lab 5, "Tendon-driven finger": every expected value comes from course.models.tendon_finger.
+
+Precision
+---------
+Torques are compared to 1e-7 relative (float32 arithmetic passes), tendon forces and margins to
+1e-6 relative; a margin is compared with an absolute floor of 1e-12 N m s/rad, far below the real
+finger's margins (about 1e-6). Every listed mistake changes a result by far more.
+
+Input design (per graded function: what every student gets, and what is drawn per student)
+-------------------------------------------------------------------------------------------
+``impedance_torque`` (B)
+    Drawn: one joint with scalar gains, two joints with a diagonal stiffness and a full symmetric
+    damping (catches element-wise products and diagonal-only gains), velocities of both signs.
+    Fixed: three joints with full stiffness and damping matrices, and a joint at rest on its target
+    (exactly 0).
+``tendon_forces`` (C)
+    Drawn: a tendon pair, three tendons on two joints with unequal moment arms; torques the
+    pretension carries and torques it cannot (alpha must rise). Fixed: four tendons on three joints
+    (a general coupling with a positive null direction), zero torque (pure pretension: the smallest
+    force is the pretension), and a pretension of 100 N on a tiny torque.
+``cascade_condition`` (E)
+    Drawn: random Kd, P, G of 1 or 2 joints; G scaled to 0.7, 0.8 and 1.3 of the boundary (both
+    verdicts near it). Fixed: the real finger (Kd_imp = 2.4e-5 N m s/rad, P of 5 mm pulleys) on
+    both sides of the boundary, and Kd_imp given as a Python float (the text allows a scalar).
+``cascade_G`` (F)
+    Drawn: small or elongated Kd (its eigenvalues 1e3 apart), P^T P aligned with Kd's weakest
+    direction. Fixed: the real finger, and Kd_imp as a Python float.
+``tendon_force_torque`` (A) and ``singular_perturbation_holds`` (D)
+    Their control law and test are being changed with issue 16 (items 5 and 3); their input design
+    is written with that change.
+"""
 import numpy as np
 
 from autograder.framework import check, expect_close, expect_true, fail
@@ -113,7 +143,9 @@ def test_force_torque_hidden(student, rng):
 def _check_impedance(student, a):
     got = student.call("impedance_torque", a["q"], a["q_dot"], a["q_des"], a["Kp_imp"], a["Kd_imp"])
     expected = tf.impedance_torque(a["q"], a["q_dot"], a["q_des"], a["Kp_imp"], a["Kd_imp"])
-    expect_close(got, expected, rtol=1e-8, atol=1e-14, what="joint torques tau_des in N m", inputs=a,
+    scale = float(np.max(np.abs(expected))) if np.size(expected) else 1.0
+    expect_close(got, expected, rtol=1e-7, atol=1e-9 * scale + 1e-15,
+                 what="joint torques tau_des in N m (within 1e-7 relative)", inputs=a,
                  function="impedance_torque",
                  hint="The stiffness acts on the position error q_des - q, the damping on the velocity error "
                       "q_dot_des - q_dot (here q_dot_des = 0).")
@@ -128,6 +160,15 @@ def test_impedance_public(student, rng):
 def test_impedance_hidden(student, rng):
     _check_impedance(student, _impedance_inputs(rng, 1))
     _check_impedance(student, _impedance_inputs(rng, 2))
+    # three joints with full (coupled) stiffness and damping matrices
+    a = _impedance_inputs(rng, 3)
+    L = rng.normal(size=(3, 3))
+    a["Kp_imp"] = (L @ L.T + 0.5 * np.eye(3)) * 1e-2
+    _check_impedance(student, a)
+    # at rest on the target: no torque
+    a = _impedance_inputs(rng, 2)
+    a["q_des"], a["q_dot"] = a["q"].copy(), np.zeros(2)
+    _check_impedance(student, a)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -162,8 +203,20 @@ def test_tendon_forces_public(student, rng):
     _check_tendon_forces(student, np.array([-P[0, 0] * rng.uniform(60.0, 120.0)]), P, 10.0)
 
 
+def _general_coupling(rng, n=3):
+    """n + 1 tendons on n joints: a random P whose null direction h (P^T h = 0) has positive entries."""
+    h = rng.uniform(0.5, 2.0, n + 1)
+    M = rng.normal(size=(n, n + 1)) * 5e-3
+    M -= np.outer(M @ h, h) / (h @ h)         # rows orthogonal to h, so P^T h = 0
+    return M.T
+
+
 @check("tendon_forces", points=2, hidden=True)
 def test_tendon_forces_hidden(student, rng):
+    P4 = _general_coupling(rng)
+    _check_tendon_forces(student, rng.uniform(-0.02, 0.02, 3), P4, float(rng.uniform(5.0, 30.0)))
+    _check_tendon_forces(student, np.zeros(2), _coupling(rng, "three"), float(rng.uniform(5.0, 30.0)))
+    _check_tendon_forces(student, np.array([1e-4]), _coupling(rng, "pair"), 100.0)
     P = _coupling(rng, "pair")
     # a torque so large that the pretension alone would leave one tendon pushing
     _check_tendon_forces(student, np.array([P[0, 0] * rng.uniform(60.0, 120.0)]), P, 20.0)
@@ -239,6 +292,12 @@ def _check_cascade(student, Kd, P, G):
                  function="cascade_condition")
 
 
+def _finger_damping(rng):
+    """The impedance damping of the kit's finger (1 x 1, N m s/rad) for a drawn stiffness and damping ratio."""
+    return np.atleast_2d(tf.impedance_gains(tf.default_finger(), float(rng.uniform(2e-3, 6e-3)),
+                                            float(rng.uniform(0.25, 0.4)))[1])
+
+
 def _scaled_to_boundary(Kd, P, G, factor):
     """Scale G so the Schur margin sits on a chosen side of zero (factor > 1: holds)."""
     c = tf.cascade_G(Kd, P, factor=1.0)[0, 0]
@@ -261,6 +320,12 @@ def test_cascade_hidden(student, rng):
     Kd, P, G = _cascade_inputs(rng, 2, 3)
     _check_cascade(student, Kd, P, _scaled_to_boundary(Kd, P, np.eye(3), 1.3))
     _check_cascade(student, Kd, P, _scaled_to_boundary(Kd, P, np.eye(3), 0.7))
+    # the real finger, on both sides of the boundary; then Kd_imp as a Python float
+    Kd_f, P_f = _finger_damping(rng), tf.default_finger().P
+    for factor in (1.3, 0.7):
+        _check_cascade(student, Kd_f, P_f, _scaled_to_boundary(Kd_f, P_f, np.eye(2), factor))
+    Kd, P, G = _cascade_inputs(rng, 1, 2)
+    _check_cascade(student, float(Kd[0, 0]), P, G)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -281,7 +346,7 @@ def _check_G(student, Kd, P):
     expect_true(bool(eg.min() > 0), f"G must be positive definite (all eigenvalues > 0); yours has eigenvalues "
                 f"{np.array2string(eg, precision=4)}", what="G", inputs=inputs, function="cascade_G")
     ok, margins = tf.schur_condition(Kd, P, G)
-    scale = np.linalg.eigvalsh(Kd).min()
+    scale = np.linalg.eigvalsh(np.atleast_2d(Kd)).min()
     expect_true(bool(ok and margins["schur"] > 1e-6 * scale),
                 "with your G the Schur complement Kd_imp - P^T G^-1 P / 4 must be positive definite, with a margin "
                 f"(not just on the boundary); with yours its smallest eigenvalue is {margins['schur']:.4g}",
@@ -316,3 +381,6 @@ def test_G_hidden(student, rng):
         Kd = V @ np.diag(w * np.geomspace(1e-3, 1.0, n)) @ V.T
         _check_G(student, Kd, P * rng.uniform(2.0, 5.0))
     _check_G(student, *_aligned_G_inputs(rng))
+    _check_G(student, _finger_damping(rng), tf.default_finger().P)
+    Kd, P, _ = _cascade_inputs(rng, 1, 2)
+    _check_G(student, float(Kd[0, 0]), P)
