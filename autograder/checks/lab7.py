@@ -656,7 +656,12 @@ def _check_damping(student, rng, side):
         q0 = np.array(R.HOME)
         ref = q0[i:i + 2] + step
         ctrl = ComputedTorquePD(scene.model, (kp, kp), (kd, kd), ref, joints=(i, i + 1), n_dof=6)
-        rec = run(scene, ctrl, _settled_time(kp, kd), control_period=THEORY_PERIOD)
+        # the record ends 15 % + 0.25 s after the theory has settled: long enough to measure a settling
+        # time up to the tolerance (5 % + 10 ms) past the theory's, and to see a response that never settles
+        bound = _settled_time(kp, kd)
+        settle = _theory(kp, kd, bound, 1e-3).settling_time
+        seconds = min(bound, 1.15 * settle + 0.25)
+        rec = run(scene, ctrl, seconds, control_period=THEORY_PERIOD)
         theory = _theory(kp, kd, float(rec.time[-1]) + 1e-3, 1e-3)
         for j, name in zip((i, i + 1), R.DOF_NAMES[i:i + 2]):
             y = (rec.actual[:, j] - q0[j]) / step[j - i]
