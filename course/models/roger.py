@@ -21,7 +21,8 @@ __all__ = [
     "BACKGROUND", "BALL", "HAND",
     "pd_torque", "shoulder_position", "eye_position", "hand_positions", "motor_torque_limit", "motor_torque_limits",
     "pinhole_interval", "eye_image", "ball_pixel_centre", "pixel_to_angle",
-    "image_angle_error", "triangulate", "choose_arm", "reach_angles",
+    "image_angle_error", "triangulate", "triangulation_jacobian", "triangulation_covariance",
+    "choose_arm", "reach_angles",
 ]
 
 # -- geometry and masses ---------------------------------------------------------------
@@ -425,6 +426,88 @@ def triangulate(gamma_left, gamma_right, baseline=BASELINE):
         raise ValueError(f"the rays from the eyes are parallel (bearings {gamma_left} and {gamma_right} rad)")
     dist_left = 2.0 * baseline * math.cos(gamma_right) / s
     return (dist_left * math.cos(gamma_left), baseline + dist_left * math.sin(gamma_left))
+
+
+def triangulation_jacobian(gamma_left, gamma_right, baseline=BASELINE):
+    """Return ``d(x, y) / d(gamma_left, gamma_right)`` of :func:`triangulate`, in m/rad.
+
+    With ``D = gamma_right - gamma_left`` and ``lambda_L = 2 b cos(gamma_right) / sin D``,
+    ``d lambda_L / d gamma_left = 2 b cos(gamma_right) cos D / sin^2 D`` and
+    ``d lambda_L / d gamma_right = -2 b cos(gamma_left) / sin^2 D``; the point is
+    ``(lambda_L cos gamma_left, b + lambda_L sin gamma_left)``.
+
+    Parameters
+    ----------
+    gamma_left, gamma_right : float
+        World bearings (rad) of the point from the left and the right eye.
+    baseline : float, optional
+        Half the distance between the eyes, ``b``, in m.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2, 2)
+        Rows ``x`` and ``y``, columns ``gamma_left`` and ``gamma_right``, in m/rad.
+
+    Raises
+    ------
+    ValueError
+        If the two rays are parallel.
+
+    Examples
+    --------
+    A point 1 m straight ahead: a bearing error of either eye moves it mostly along x.
+
+    >>> J = triangulation_jacobian(math.atan2(-0.08, 1.0), math.atan2(0.08, 1.0))
+    >>> J.round(3)
+    array([[-6.29 ,  6.29 ],
+           [ 0.503,  0.503]])
+    """
+    d = gamma_right - gamma_left
+    s = math.sin(d)
+    if abs(s) < 1e-12:
+        raise ValueError(f"the rays from the eyes are parallel (bearings {gamma_left} and {gamma_right} rad)")
+    lam = 2.0 * baseline * math.cos(gamma_right) / s
+    dlam_l = 2.0 * baseline * math.cos(gamma_right) * math.cos(d) / s**2
+    dlam_r = -2.0 * baseline * math.cos(gamma_left) / s**2
+    cl, sl = math.cos(gamma_left), math.sin(gamma_left)
+    return np.array([[dlam_l * cl - lam * sl, dlam_r * cl],
+                     [dlam_l * sl + lam * cl, dlam_r * sl]])
+
+
+def triangulation_covariance(x, y, sigma, baseline=BASELINE):
+    """Return the covariance (m^2) of the triangulated point for bearing errors of ``sigma`` rad per eye.
+
+    The two eyes' bearing errors are taken as independent, zero-mean, of standard deviation
+    ``sigma``; to first order the point's covariance is ``sigma^2 J J^T`` with ``J`` from
+    :func:`triangulation_jacobian` at the true bearings.
+
+    Parameters
+    ----------
+    x, y : float
+        The true point in the body frame, m.
+    sigma : float
+        Standard deviation of each eye's bearing error, rad.
+    baseline : float, optional
+        Half the distance between the eyes, ``b``, in m.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2, 2)
+        Covariance of ``(x, y)`` in m^2; ``sqrt`` of its ``[0, 0]`` entry is the range error of a
+        point straight ahead.
+
+    Examples
+    --------
+    One pixel of angle (``atan(1/64)``) at 1 m straight ahead: about 14 cm of range error.
+
+    >>> C = triangulation_covariance(1.0, 0.0, math.atan2(1.0, FOCAL_LENGTH))
+    >>> round(float(np.sqrt(C[0, 0])), 4)
+    0.139
+    """
+    gamma_left = math.atan2(y - baseline, x)
+    gamma_right = math.atan2(y + baseline, x)
+    jac = triangulation_jacobian(gamma_left, gamma_right, baseline)
+    return sigma**2 * jac @ jac.T
 
 
 def choose_arm(x, y):

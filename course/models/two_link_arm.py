@@ -21,6 +21,7 @@ __all__ = [
     "jacobian",
     "inverse_kinematics",
     "computed_torque",
+    "pd_linearised_poles",
     "wrap_angle",
 ]
 
@@ -297,6 +298,43 @@ def computed_torque(arm, q, qd, qdd_desired):
     True
     """
     return mass_matrix(arm, q) @ np.asarray(qdd_desired, dtype=float) + velocity_terms(arm, q, qd)
+
+
+def pd_linearised_poles(arm, q, kp, kd):
+    """Return the poles of independent-joint PD on the arm, linearised at the pose ``q`` at rest.
+
+    About a pose at rest the velocity terms are of second order and drop out, so
+    ``M(q) e'' + Kd e' + Kp e = 0`` with ``Kp = diag(kp)`` and ``Kd = diag(kd)``; the poles are the
+    eigenvalues of ``[[0, I], [-M^-1 Kp, -M^-1 Kd]]``. They change with ``q`` because ``M`` does.
+
+    Parameters
+    ----------
+    arm : TwoLinkArm
+        Arm parameters.
+    q : array_like, shape (2,)
+        The pose, rad (only the elbow angle matters).
+    kp, kd : float or array_like, shape (2,)
+        PD gains per joint, N m/rad and N m s/rad.
+
+    Returns
+    -------
+    numpy.ndarray of complex, shape (4,)
+        The closed-loop poles in 1/s, slowest decay (largest real part) first.
+
+    Examples
+    --------
+    The folded arm (elbow at pi) has ``M = 0.05 I``: both joints follow ``0.05 s^2 + 4 s + 40``.
+
+    >>> arm = TwoLinkArm(0.5, 0.5, 0.2, 0.2)
+    >>> pd_linearised_poles(arm, [0.0, np.pi], 40.0, 4.0).real.round(3)
+    array([-11.716, -11.716, -68.284, -68.284])
+    """
+    kp = np.broadcast_to(np.asarray(kp, dtype=float), (2,))
+    kd = np.broadcast_to(np.asarray(kd, dtype=float), (2,))
+    m_inv = np.linalg.inv(mass_matrix(arm, q))
+    a = np.block([[np.zeros((2, 2)), np.eye(2)], [-m_inv @ np.diag(kp), -m_inv @ np.diag(kd)]])
+    poles = np.linalg.eigvals(a).astype(complex)
+    return poles[np.lexsort((poles.imag, -poles.real))]
 
 
 def wrap_angle(angle):

@@ -89,3 +89,40 @@ def test_pd_torque_pulls_toward_the_reference_and_brakes_motion():
     assert R.pd_torque(0.0, 0.5, 1.0, 1.0, 2.0) == pytest.approx(-1.0)      # damper against the motion
     tau = R.pd_torque(np.array([1.0, 2.0]), np.array([0.1, 0.2]), np.zeros(2), np.ones(2), np.ones(2))
     np.testing.assert_allclose(tau, [-1.1, -2.2])
+
+
+def test_triangulation_jacobian_matches_finite_differences():
+    rng, h = np.random.default_rng(6), 1e-7
+    for _ in range(30):
+        x, y = rng.uniform(0.3, 2.0), rng.uniform(-1.5, 1.5)
+        g = np.array([math.atan2(y - R.BASELINE, x), math.atan2(y + R.BASELINE, x)])
+        numeric = np.column_stack([(np.array(R.triangulate(*(g + h * e))) - R.triangulate(*(g - h * e))) / (2 * h)
+                                   for e in np.eye(2)])
+        np.testing.assert_allclose(R.triangulation_jacobian(*g), numeric, rtol=1e-6, atol=1e-6)
+    with pytest.raises(ValueError, match="parallel"):
+        R.triangulation_jacobian(0.3, 0.3)
+
+
+@pytest.mark.parametrize("d", [0.5, 1.0, 2.0])
+def test_range_error_straight_ahead_is_the_vergence_closed_form(d):
+    # x depends on the vergence v = gamma_R - gamma_L alone; d = b / tan(v / 2), var(v) = 2 sigma^2
+    sigma, b = math.atan2(1.0, R.FOCAL_LENGTH), R.BASELINE
+    cov = R.triangulation_covariance(d, 0.0, sigma)
+    assert math.sqrt(cov[0, 0]) == pytest.approx((d**2 + b**2) * sigma / (math.sqrt(2) * b), rel=1e-9)
+    assert cov[0, 1] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_chapter_12_range_error_against_a_monte_carlo_of_triangulate():
+    """Chapter 12's number: one pixel of bearing error per eye, ball 1 m ahead -> 0.139 m of range error."""
+    sigma, b = math.atan2(1.0, R.FOCAL_LENGTH), R.BASELINE
+    propagated = math.sqrt(R.triangulation_covariance(1.0, 0.0, sigma)[0, 0])
+    assert propagated == pytest.approx(0.1390, abs=5e-4)
+    noise = np.random.default_rng(0).normal(0.0, sigma, (20000, 2))
+    x = np.array([R.triangulate(math.atan2(-b, 1.0) + el, math.atan2(b, 1.0) + er)[0] for el, er in noise])
+    # first order is exact only for small errors: at one pixel the far tail (d is convex in the vergence)
+    # inflates the standard deviation by some 10 %, while the central 68 % of the estimates spans +-sigma_d
+    assert x.std() > propagated
+    lo, hi = np.percentile(x, [15.865, 84.135])
+    assert (hi - lo) / 2 == pytest.approx(propagated, rel=0.04)
+    small = np.array([R.triangulate(math.atan2(-b, 1.0) + el / 20, math.atan2(b, 1.0) + er / 20)[0] for el, er in noise])
+    assert small.std() == pytest.approx(propagated / 20, rel=0.02)

@@ -6,7 +6,7 @@ import pytest
 import sympy as sp
 
 from course.models.two_link_arm import (TwoLinkArm, computed_torque, forward_dynamics, forward_kinematics,
-                                        elbow_position, inverse_kinematics, jacobian, mass_matrix,
+                                        elbow_position, pd_linearised_poles, inverse_kinematics, jacobian, mass_matrix,
                                         velocity_terms, wrap_angle)
 
 ARMS = [TwoLinkArm(0.5, 0.5, 0.2, 0.2), TwoLinkArm(0.7, 0.3, 1.5, 0.4, 0.01, 0.002)]
@@ -103,3 +103,71 @@ def test_wrap_angle():
     assert wrap_angle(math.pi + 0.1) == pytest.approx(-math.pi + 0.1)
     np.testing.assert_allclose(wrap_angle(np.array([0.0, 2 * math.pi, -3 * math.pi / 2])),
                                [0.0, 0.0, math.pi / 2], atol=1e-12)
+
+
+def _fd_closed_loop_poles(arm, q, kp, kd, h=1e-6):
+    """Poles of PD on the arm from a finite-difference linearisation of the nonlinear closed loop."""
+    def field(x):
+        tau = kp * (q - x[:2]) - kd * x[2:]
+        return np.r_[x[2:], forward_dynamics(arm, x[:2], x[2:], tau)]
+    x0 = np.r_[q, 0.0, 0.0]
+    a = np.column_stack([(field(x0 + h * e) - field(x0 - h * e)) / (2 * h) for e in np.eye(4)])
+    return np.linalg.eigvals(a)
+
+
+@pytest.mark.parametrize("arm", ARMS)
+def test_pd_linearised_poles_match_a_finite_difference_linearisation(arm):
+    kp, kd = np.array([3.0, 1.2]), np.array([0.4, 0.1])
+    for q2 in (0.3, 1.5, 2.4):
+        q = np.array([0.2, q2])
+        got = pd_linearised_poles(arm, q, kp, kd)
+        ref = _fd_closed_loop_poles(arm, q, kp, kd)
+        for p in ref:
+            assert np.min(np.abs(got - p)) < 1e-5 * max(1.0, abs(p))
+        assert np.all(got[:-1].real >= got[1:].real - 1e-12)       # slowest decay first
+
+
+def test_chapter_12_pd_damping_at_two_poses():
+    """Chapter 12's numbers: PD tuned (zeta 0.7, 8 rad/s, diagonal inertias) at q2 = 2.4, run at q2 = 2.4 and 0.3."""
+    arm = TwoLinkArm(0.5, 0.5, 0.2, 0.2)
+    m = np.diag(mass_matrix(arm, [0.0, 2.4]))
+    kp, kd = m * 64.0, m * 2 * 0.7 * 8.0
+    least = {}
+    for q2 in (2.4, 0.3):
+        ref = _fd_closed_loop_poles(arm, np.array([0.0, q2]), kp, kd)
+        got = pd_linearised_poles(arm, [0.0, q2], kp, kd)
+        z_ref, z_got = np.min(-ref.real / np.abs(ref)), np.min(-got.real / np.abs(got))
+        assert z_got == pytest.approx(z_ref, abs=1e-6)
+        least[q2] = z_got
+    assert least[0.3] < least[2.4] < 0.7          # coupling already costs damping; the stretched arm rings more
+
+
+def _nonlinear_step(arm, q0, step, torque, seconds=1.5):
+    """Joint changes / step of the full nonlinear arm under ``torque(q, qd, ref)``, integrated by solve_ivp."""
+    from scipy.integrate import solve_ivp
+    ref = q0 + step
+    t = np.linspace(0.0, seconds, 1501)
+    sol = solve_ivp(lambda _, x: np.r_[x[2:], forward_dynamics(arm, x[:2], x[2:], torque(x[:2], x[2:], ref))],
+                    (0.0, seconds), np.r_[q0, 0.0, 0.0], t_eval=t, method="DOP853", rtol=1e-8, atol=1e-10)
+    return t, (sol.y[:2].T - q0) / step
+
+
+def test_chapter_12_pd_overshoot_depends_on_the_pose_and_computed_torque_does_not():
+    """Chapter 12's numbers, without pymunk: shoulder overshoot of PD (about 2.3 % and 13.9 %) and of computed torque
+    (4.60 % = 100 exp(-pi 0.7 / sqrt(1 - 0.49)) at both poses) for a 0.1 rad step."""
+    from course.models.direct_drive import step_metrics
+    arm = TwoLinkArm(0.5, 0.5, 0.2, 0.2)
+    m = np.diag(mass_matrix(arm, [0.0, 2.4]))
+    kp, kd = m * 64.0, m * 2 * 0.7 * 8.0
+    step = np.array([0.1, -0.1])
+    pd = {}
+    for q2 in (2.4, 0.3):
+        q0 = np.array([0.0, q2])
+        t, y = _nonlinear_step(arm, q0, step, lambda q, qd, ref: kp * (ref - q) - kd * qd)
+        pd[q2] = step_metrics(t, y[:, 0], final_value=1.0).overshoot
+        t, y = _nonlinear_step(arm, q0, step, lambda q, qd, ref: computed_torque(arm, q, qd, 64.0 * (ref - q) - 11.2 * qd))
+        for j in (0, 1):
+            assert step_metrics(t, y[:, j], final_value=1.0).overshoot == pytest.approx(
+                100 * math.exp(-math.pi * 0.7 / math.sqrt(1 - 0.49)), abs=0.01)
+    assert pd[2.4] == pytest.approx(2.3, abs=0.5)
+    assert pd[0.3] == pytest.approx(13.9, abs=0.5)
