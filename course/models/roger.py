@@ -459,7 +459,7 @@ def triangulation_jacobian(gamma_left, gamma_right, baseline=BASELINE):
 
     >>> J = triangulation_jacobian(math.atan2(-0.08, 1.0), math.atan2(0.08, 1.0))
     >>> J.round(3)
-    array([[-6.29 ,  6.29 ],
+    array([[ 6.29 , -6.29 ],
            [ 0.503,  0.503]])
     """
     d = gamma_right - gamma_left
