@@ -1,4 +1,4 @@
-"""Mutant: keeps the leading zero when Tf = 0 (a spurious root)."""
+"""Mutant: hands np.roots the coefficients lowest power first."""
 MUTATES = "closed_loop_poles"
 import math
 
@@ -14,6 +14,5 @@ def closed_loop_poles(arm, r, gains):
     poly = np.polyadd(poly, np.polymul([Kp, 0.0], filt))
     poly = np.polyadd(poly, np.polymul([Ki], filt))
     poly = np.polyadd(poly, [Kd, 0.0, 0.0])
-    poly = np.asarray(poly, dtype=float)
-    poly[0] = poly[0] if poly[0] else 1e-12
-    return np.roots(poly)
+    poly = np.trim_zeros(np.asarray(poly, dtype=float), "f")
+    return np.roots(poly[::-1])
