@@ -15,7 +15,8 @@ ARM = PendulumArm(J=0.05, B=0.1, mgl=0.8)
 
 
 @pytest.mark.parametrize("r, poles", [
-    (1.0, [-8.0, -8.0, -8.0]),
+    (1.0, [-8.0, -8.0, -8.0]),                           # chapter 7, section 7.5
+    (1.0, [-8.0, -8.0, -8.0, -50.0]),
     (2.2, [-5.0, -6.0 + 3.0j, -6.0 - 3.0j]),              # above the horizontal: k < 0
     (0.4, [-30.0, -8.0, -7.0 + 2.0j, -7.0 - 2.0j]),        # four poles: the filter is designed too
 ])
@@ -23,8 +24,14 @@ def test_placed_poles_are_the_poles_of_python_controls_closed_loop(r, poles):
     gains = pid.gains_for_poles(ARM, r, poles)
     loop = control.feedback(gains.tf() * ARM.plant(r), 1)
     got = np.sort_complex(np.asarray(control.poles(loop), dtype=complex))
-    assert np.allclose(got, np.sort_complex(np.asarray(poles, dtype=complex)), atol=1e-5)
-    assert np.allclose(np.sort_complex(pid.closed_loop_poles(ARM, r, gains)), got, atol=1e-5)
+    # a triple root is found only to about the cube root of the rounding error, in either program
+    atol = 1e-3 if len(set(poles)) < len(poles) else 1e-6
+    assert np.allclose(got, np.sort_complex(np.asarray(poles, dtype=complex)), atol=atol)
+    assert np.allclose(np.sort_complex(pid.closed_loop_poles(ARM, r, gains)), got, atol=atol)
+    # the polynomials themselves are well conditioned: they agree to rounding
+    den = np.asarray(loop.den[0][0], float)
+    mine = pid.characteristic_polynomial(ARM, r, gains)
+    assert np.allclose(mine / mine[0], den / den[0], rtol=1e-9)
     if len(poles) == 4:
         assert gains.Tf > 0
 
@@ -45,7 +52,7 @@ def test_standard_form_round_trip_and_transfer_function():
     assert complex(g.tf()(s)) == pytest.approx(K * (1 + 1 / (Ti * s) + Td * s / (Td / N * s + 1)))
 
 
-@pytest.mark.parametrize("r, Kp, tau_d", [(1.0, 4.0, 0.0), (0.6, 2.5, -0.3), (2.0, 6.0, 0.4)])
+@pytest.mark.parametrize("r, Kp, tau_d", [(1.0, 4.0, -0.3), (1.0, 4.0, 0.0), (0.6, 2.5, -0.3), (2.0, 6.0, 0.4)])
 def test_p_steady_state_error_is_where_the_simulated_arm_comes_to_rest(r, Kp, tau_d):
     """P control in the pymunk scene (continuous law at 1 ms) ends where the nonlinear balance says."""
     scene = PendulumArmScene(ARM.J, ARM.B, ARM.mgl, disturbance=tau_d)
@@ -105,6 +112,20 @@ def test_simulator_agrees_with_solve_ivp_under_saturation(scheme):
     t, theta, u = pid.simulate_pid(ARM, p, 1.0, 2.0)
     assert np.max(np.abs(rec.actual[::20, 0] - theta)) < (2e-2 if scheme == "clamping" else 2e-3)
     assert np.max(np.abs(u)) <= 1.2
+
+
+@pytest.mark.parametrize("scheme", ["back-calculation", "none"])
+def test_chapter_overshoots_simulator_vs_solve_ivp(scheme):
+    """Chapter 7, section 7.6: the overshoot of the saturated step, pymunk scene at 2 ms vs solve_ivp."""
+    gains = pid.gains_for_poles(ARM, 1.0, [-8.0, -8.0, -8.0])
+    p = dict(gains.as_dict(), Ts=0.01, u_max=1.2, Tt=0.05, anti_windup=scheme)
+    rec = run(PendulumArmScene(ARM.J, ARM.B, ARM.mgl, max_torque=1.2), PIDController(p, 1.0, 0.01), 3.0,
+              dt=2e-3, control_period=5)
+    t, theta, _ = pid.simulate_pid(ARM, p, 1.0, 3.0)
+    m_sim = step_metrics(rec.time, rec.actual[:, 0], final_value=1.0)
+    m_ivp = step_metrics(t, theta, final_value=1.0)
+    assert m_sim.overshoot == pytest.approx(m_ivp.overshoot, abs=0.3)
+    assert m_sim.settling_time == pytest.approx(m_ivp.settling_time, abs=0.02)
 
 
 def test_anti_windup_cuts_the_overshoot_of_a_saturated_step():
