@@ -90,7 +90,7 @@ class PendulumArm:
         Examples
         --------
         >>> round(float(PendulumArm(1.0, 0.0, 2.0).gravity_torque(math.pi / 6)), 12)
-        0.9999999999999999
+        1.0
         """
         return self.mgl * np.sin(theta)
 
