@@ -626,12 +626,30 @@ def evaluate_tf(sys, s):
     >>> import control
     >>> complex(evaluate_tf(control.tf([2], [1, 1]), 1j))
     (1-1j)
+    >>> float(evaluate_tf(control.tf([1, 0], [1, 2, 0]), 0.0))   # s/(s(s + 2)): the common s cancels
+    0.5
     """
     num = sys.num_list[0][0] if hasattr(sys, "num_list") else sys.num[0][0]
     den = sys.den_list[0][0] if hasattr(sys, "den_list") else sys.den[0][0]
-    num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    num = np.trim_zeros(np.atleast_1d(np.asarray(num, dtype=float)), "f")
+    den = np.trim_zeros(np.atleast_1d(np.asarray(den, dtype=float)), "f")
+    # G/(1 + G H) built with python-control keeps the common factors a student is told not to cancel;
+    # with an integrator that factor is s^k, and num/den taken literally reads 0/0 at s = 0. Cancel the
+    # exactly-zero trailing coefficients both share (relative 1e-13): the function is unchanged elsewhere.
+    k = min(_trailing_zeros(num), _trailing_zeros(den)) if num.size and den.size else 0
+    if k:
+        num, den = num[:-k], den[:-k]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         return np.polyval(num, s) / np.polyval(den, s)
+
+
+def _trailing_zeros(c):
+    """How many lowest-order coefficients of ``c`` are zero relative to its largest (a factor s^k)."""
+    scale = np.max(np.abs(c)) if c.size else 0.0
+    k = 0
+    while k < c.size - 1 and abs(c[c.size - 1 - k]) <= 1e-13 * scale:
+        k += 1
+    return k
 
 
 #: How much of a crashed check's traceback is kept (its end: where it crashed).
