@@ -81,6 +81,8 @@ class PendulumArmScene(Scene):
     def default_controller(self):
         """Return a PID to 1 rad tuned by pole placement (three poles at -8 rad/s), with back-calculation.
 
+        It runs every step of the runner's default 1 ms (``Ts = 1 ms``), as the viewer calls it.
+
         Returns
         -------
         PIDController
@@ -94,10 +96,12 @@ class PendulumArmScene(Scene):
 
         arm = PendulumArm(self.inertia, self.damping, self.mgl)
         gains = gains_for_poles(arm, 1.0, [-8.0, -8.0, -8.0]).as_dict()
-        return PIDController(dict(gains, Ts=0.01, u_max=self.max_torque, Tt=0.1), 1.0, period=0.01)
+        return PIDController(dict(gains, Ts=1e-3, u_max=self.max_torque, Tt=0.1), 1.0, period=1e-3)
 
     def read(self):
-        return [self.rotor.angle], [self.rotor.angular_velocity]
+        w = self.rotor.angular_velocity
+        # a scene API that reports positions half a pymunk step ahead (``Scene.lead``) gets that; else the angle
+        return [self.rotor.angle + getattr(self, "lead", 0.0) * w], [w]
 
     def actuate(self, torques, qd=None):
         tau = min(self.max_torque, max(-self.max_torque, float(torques[0])))

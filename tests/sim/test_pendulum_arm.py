@@ -28,6 +28,6 @@ def test_limit_and_disturbance_act():
 def test_default_controller_holds_the_load_at_its_reference():
     scene = PendulumArmScene(mgl=0.5)
     ctrl = scene.default_controller()
-    rec = run(scene, ctrl, 4.0, control_period=10)
+    rec = run(scene, ctrl, 4.0)
     assert rec.actual[-1, 0] == pytest.approx(1.0, abs=1e-3)
-    assert len(ctrl.log) == 400 and all(len(row) == 4 for row in ctrl.log)
+    assert len(ctrl.log) == 4000 and all(len(row) == 4 for row in ctrl.log)
