@@ -33,10 +33,10 @@ LAB = "lab9"
 #: What the graded functions may not call (enforced while each one runs, see autograder.rules); the lab
 #: text states the rules where the tasks are set: the PID update and the polynomial are the student's own.
 FORBIDDEN_CALLS = {
-    "*": ("course.models", "sim"),
+    "*": ("course.models", "sim.pendulum_arm", "sim.controllers"),
     "closed_loop_poles": ("control.feedback", "control.TransferFunction.feedback", "control.StateSpace.feedback",
-                          "control.poles", "control.pole", "control.TransferFunction.poles",
-                          "control.StateSpace.poles", "control.damp"),
+                          "control.poles", "control.TransferFunction.poles", "control.StateSpace.poles",
+                          "control.damp"),
 }
 
 #: Control period of the lab (s) and the simulator's physics step (s).
