@@ -32,7 +32,7 @@ def lms_rows(db):
 
     from nbgrader.api import Gradebook, MissingEntry
 
-    from autograder.discovery import natural_key
+    from course.layout import natural_key
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
