@@ -22,6 +22,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from autograder import course_check, framework, release, runner  # noqa: E402
+from course.layout import CourseLayout  # noqa: E402
 
 
 def student_ids(n, seed=0):
@@ -63,7 +64,7 @@ def _variants(lab, root, alternatives):
     """``[(name, source or None)]``: the solution itself, then each alternative appended to it."""
     out = [("solution", None)]
     if alternatives:
-        for path in course_check._replacement_paths(root, "alternatives", lab):
+        for path in CourseLayout(root).alternative_files(lab):
             alt = course_check.read_alternative(path)
             out.append((f"alternative {alt.name}", alt.source))
     return out
