@@ -13,6 +13,7 @@ import pymunk
 
 from course.models.dc_motor import DCMotor
 
+from .controllers import PD
 from .scene import Scene, Sensors
 
 __all__ = ["DCMotorGearScene", "DEFAULT_MOTOR"]
@@ -80,22 +81,42 @@ class DCMotorGearScene(Scene):
         self.current = 0.0
         self.voltage = 0.0
 
+    def default_controller(self):
+        """Return a PD law in volts that turns the load to 1 rad.
+
+        Returns
+        -------
+        sim.controllers.PD
+            200 V/rad and 5 V s/rad on the load angle.
+
+        Examples
+        --------
+        >>> DCMotorGearScene().default_controller().kp
+        [200.0]
+        """
+        return PD([200.0], [5.0], [1.0])
+
     def read(self):
-        return [self.load.angle], [self.load.angular_velocity]
+        w = self.load.angular_velocity
+        return [self.load.angle + self.lead * w], [w]
 
     def sense(self, t):
         q, qd = self.read()
-        return Sensors(t, q, qd, current=self.current, motor_angle=self.rotor.angle,
-                       motor_speed=self.rotor.angular_velocity)
+        w = self.rotor.angular_velocity
+        return Sensors(t, q, qd, current=self.current, motor_angle=self.rotor.angle + self.lead * w,
+                       motor_speed=w)
 
     def probe(self):
-        return (self.rotor.angle, self.rotor.angular_velocity, self.current, self.voltage)
+        w = self.rotor.angular_velocity
+        return (self.rotor.angle + self.lead * w, w, self.current, self.voltage)
 
     def actuate(self, torques, qd=None):
         self.voltage = min(self.supply, max(-self.supply, float(torques[0])))
         return [self.motor.Kt * self.current]
 
     def step(self, dt):
+        if dt != self.dt:
+            self.set_step(dt)
         m, h = self.motor, dt / self.substeps
         decay = math.exp(-m.R * h / m.L) if m.L > 0 else 0.0
         for _ in range(self.substeps):

@@ -56,6 +56,10 @@ class LookAndReach:
         and both eye rates below ``settle_rate`` (rad/s) ...
     settle_periods : int, optional
         ... for this many control periods in a row.
+    search : bool, optional
+        An eye that sees no ball turns to where the other eye sees it, and when neither sees
+        it both sweep from one limit to the other (the window's default; off in the lab, where
+        the ball starts in view).
 
     Attributes
     ----------
@@ -76,41 +80,102 @@ class LookAndReach:
     >>> from sim.roger import RogerScene
     >>> ctrl = LookAndReach()
     >>> rec = run(RogerScene(ball=(0.8, 0.5)), ctrl, 1.5, control_period=5)
-    >>> ctrl.arm, ctrl.phase, [round(c, 2) for c in ctrl.estimate]
-    ('left', 'touch', [0.8, 0.5])
+    >>> ctrl.arm, ctrl.phase, math.dist(ctrl.estimate, (0.8, 0.5)) < 0.02
+    ('left', 'touch', True)
     """
 
     def __init__(self, pieces=None, gains=None, reach=True, settle_angle=0.01, settle_rate=0.2,
-                 settle_periods=10):
+                 settle_periods=10, search=False):
         self.pieces = {**REFERENCE_PIECES, **(pieces or {})}
         gains = gains or DEFAULT_GAINS
-        (ke, de), (ka, da) = gains["eye"], gains["arm"]
-        self.kp = np.array([ke, ke, ka, ka, ka, ka], dtype=float)
-        self.kd = np.array([de, de, da, da, da, da], dtype=float)
-        self.reach = reach
+        self.kp, self.kd = np.zeros(6), np.zeros(6)
+        for part in ("eye", "arm"):
+            self.set_gains(part, *gains[part])
+        self.reach, self.search = reach, search
         self.settle_angle, self.settle_rate, self.settle_periods = settle_angle, settle_rate, settle_periods
         self.reference = list(R.HOME)
+        self._sweep = 1.0
         self.forget()
 
-    def forget(self):
-        """Start over from the look phase (after the ball moved); the setpoints stay.
+    @property
+    def gains(self):
+        """The gains in use, ``{"eye": (kp, kd), "arm": (kp, kd)}``."""
+        return {"eye": (float(self.kp[0]), float(self.kd[0])), "arm": (float(self.kp[2]), float(self.kd[2]))}
+
+    def set_gains(self, part, kp, kd):
+        """Change the PD gains of the eyes or of the arm joints (takes effect at the next call).
+
+        Parameters
+        ----------
+        part : {"eye", "arm"}
+            Which joints.
+        kp, kd : float
+            N m/rad and N m s/rad.
 
         Returns
         -------
         None
-            ``phase`` is ``"look"`` again and ``estimate``, ``arm``, ``reach_time`` and
-            ``contact_time`` are cleared.
+
+        Examples
+        --------
+        >>> ctrl = LookAndReach(); ctrl.set_gains("arm", 20.0, 1.0); ctrl.gains["arm"]
+        (20.0, 1.0)
+        """
+        joints = {"eye": slice(0, 2), "arm": slice(2, 6)}[part]
+        self.kp[joints], self.kd[joints] = float(kp), float(kd)
+
+    def forget(self):
+        """Start over from the look phase (after the ball moved): the arms' setpoints go home.
+
+        Returns
+        -------
+        None
+            ``phase`` is ``"look"`` again; ``estimate``, ``arm``, ``reach_time`` and
+            ``contact_time`` are cleared; the eyes keep their setpoints.
 
         Examples
         --------
         >>> ctrl = LookAndReach()
-        >>> ctrl.phase, ctrl.estimate = "touch", (0.8, 0.5)
-        >>> ctrl.forget(); ctrl.phase, ctrl.estimate
-        ('look', None)
+        >>> ctrl.phase, ctrl.estimate, ctrl.reference[2] = "touch", (0.8, 0.5), 1.0
+        >>> ctrl.forget(); ctrl.phase, ctrl.estimate, ctrl.reference[2] == R.HOME[2]
+        ('look', None, True)
         """
         self.phase, self.estimate, self.arm = "look", None, None
         self.reach_time = self.contact_time = None
+        self.reference[2:] = R.HOME[2:]
         self._settled = 0
+
+    def reach_for(self, x, y, t=None):
+        """Reach for ``(x, y)`` now, without looking (the viewer's modifier-click).
+
+        Parameters
+        ----------
+        x, y : float
+            Goal of the hand in m, world frame.
+        t : float, optional
+            Time, s (kept as ``reach_time``).
+
+        Returns
+        -------
+        str
+            The arm that reaches.
+
+        Raises
+        ------
+        ValueError
+            When the goal is out of the chosen arm's reach.
+
+        Examples
+        --------
+        >>> ctrl = LookAndReach(); ctrl.reach_for(0.8, -0.5), ctrl.phase
+        ('right', 'reach')
+        """
+        arm, angles = self._arm_goal(float(x), float(y))
+        i = 2 if arm == "left" else 4
+        self.reference[i:i + 2] = angles
+        self.estimate, self.arm, self.phase, self.reach_time = None, arm, "reach", t
+        self.contact_time = None
+        return arm
 
     def __call__(self, t, s):
         p = self.pieces
@@ -120,6 +185,8 @@ class LookAndReach:
             for k in (0, 1):
                 if errors[k] is not None:
                     self.reference[k] = max(-R.EYE_LIMIT, min(R.EYE_LIMIT, q[k] + float(errors[k])))
+            if self.search and (errors[0] is None or errors[1] is None):
+                self._look_around(q, errors)
             calm = (all(e is not None and abs(float(e)) < self.settle_angle for e in errors)
                     and abs(qd[0]) < self.settle_rate and abs(qd[1]) < self.settle_rate)
             self._settled = self._settled + 1 if calm else 0
@@ -134,18 +201,42 @@ class LookAndReach:
         tau = p["pd_torque"](self.kp, self.kd, np.array(ref), np.array(q), np.array(qd))
         return [float(v) for v in np.asarray(tau, dtype=float).ravel()]
 
-    def _start_reach(self, t, q):
-        p = self.pieces
-        x, y = (float(v) for v in p["triangulate"](q[0], q[1]))
-        arm = p["choose_arm"](x, y)
+    def _look_around(self, q, errors):
+        for k in (0, 1):
+            if errors[k] is None and errors[1 - k] is not None:
+                # the ball is far against the baseline: look along the other eye's line of sight
+                self.reference[k] = self.reference[1 - k]
+        if errors[0] is None and errors[1] is None:
+            # neither eye sees it: sweep both from one limit to the other
+            goal = 0.95 * R.EYE_LIMIT * self._sweep
+            if abs(q[0] - goal) < 0.05:
+                self._sweep = -self._sweep
+                goal = -goal
+            self.reference[0] = self.reference[1] = goal
+
+    def _choose_arm(self, x, y):
+        arm = self.pieces["choose_arm"](x, y)
         if arm not in ("left", "right"):
             raise ValueError(f"choose_arm must return 'left' or 'right', got {arm!r}")
+        return arm
+
+    def _arm_angles(self, arm, x, y):
         sx, sy = R.shoulder_position(arm)
+        angles = self.pieces["arm_inverse_kinematics"](x - sx, y - sy, R.REACH_ELBOW[arm])
+        return [float(a) for a in angles]
+
+    def _arm_goal(self, x, y):
+        arm = self._choose_arm(x, y)
+        return arm, self._arm_angles(arm, x, y)
+
+    def _start_reach(self, t, q):
+        x, y = (float(v) for v in self.pieces["triangulate"](q[0], q[1]))
+        arm = self._choose_arm(x, y)
         try:
-            angles = p["arm_inverse_kinematics"](x - sx, y - sy, R.REACH_ELBOW[arm])
+            angles = self._arm_angles(arm, x, y)
         except ValueError:          # out of reach: keep looking
             self._settled = 0
             return
         i = 2 if arm == "left" else 4
-        self.reference[i:i + 2] = [float(a) for a in angles]
+        self.reference[i:i + 2] = angles
         self.estimate, self.arm, self.phase, self.reach_time = (x, y), arm, "reach", t

@@ -2,20 +2,22 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pymunk
-from pymunk._chipmunk import lib as _cp
 
 from course.models import roger as R
 
+from .chipmunk import ContactWatch, body_functions, stepper
 from .scene import Scene, Sensors
 from .two_link_arm import add_two_link_arm, MIN_MOMENT
-from dataclasses import replace
 
 __all__ = ["RogerScene", "RogerSensors"]
 
 _LEFT_HAND, _RIGHT_HAND, _BALL = 1, 2, 3
 _PARKED = (50.0, 50.0)       # where the ball waits when none is placed (far outside the world)
+# Collision categories: the ball meets only the hands (the rest of Roger is drawn, never touched).
+_HAND_CATEGORY, _BODY_CATEGORY = 0b01, 0b10
 
 
 class RogerSensors(Sensors):
@@ -53,26 +55,25 @@ class RogerSensors(Sensors):
     ([True, True], (False, False))
     """
 
-    __slots__ = ()
+    __slots__ = ("contact", "contact_force", "_ball", "_images")
 
     def __init__(self, t, q, qd, contact, contact_force, ball):
         # written out (no **kwargs): one of these is made every control period
         self.t, self.q, self.qd = t, q, qd
-        d = self.__dict__
-        d["contact"], d["contact_force"], d["_ball"] = contact, contact_force, ball
+        self.contact, self.contact_force, self._ball, self._images = contact, contact_force, ball, None
 
     @property
     def images(self):
-        cache = self.__dict__.get("_images")
+        cache = self._images
         if cache is None:
-            q, ball = self.q, self.__dict__["_ball"]
+            q, ball = self.q, self._ball
             hands = R.hand_positions(q)
             circles = [(R.HAND, hands[0], R.R_TACTILE), (R.HAND, hands[1], R.R_TACTILE)]
             if ball is not None:
                 circles.append((R.BALL, ball, R.R_BALL))
             cache = (R.eye_image(R.eye_position("left"), q[0], circles),
                      R.eye_image(R.eye_position("right"), q[1], circles))
-            self.__dict__["_images"] = cache
+            self._images = cache
         return cache
 
     def __repr__(self):
@@ -84,7 +85,8 @@ class RogerScene(Scene):
 
     No gravity (the plane is seen from above), world +-2 m, arms free to turn, eyes
     limited to +-pi/2, every motor clipped to its torque-speed line. The ball is a
-    fixed (kinematic) circle that the hands touch; :meth:`place_ball` moves it.
+    fixed (kinematic) circle that only the hands touch; :meth:`place_ball` moves it (it is the
+    scene's target: a click in the viewer places it).
 
     Parameters
     ----------
@@ -111,6 +113,8 @@ class RogerScene(Scene):
     probe_names = ("left_contact_force", "right_contact_force")
     probe_units = ("N", "N")
     bounds = R.WORLD
+    target = "ball"
+    default_target = (0.8, 0.5)
 
     def __init__(self, q0=R.HOME, ball=None, torque_limits=True, substeps=1):
         super().__init__()
@@ -118,15 +122,16 @@ class RogerScene(Scene):
         space = self.space
         space.collision_slop = 1e-4          # pymunk's default (0.1) is meant for pixels, not metres
         static = space.static_body
+        parts = pymunk.ShapeFilter(group=1, categories=_BODY_CATEGORY)   # Roger never touches himself
         body = pymunk.Circle(static, R.R_BASE)
-        body.sensor, body.colour = True, "sandybrown"
+        body.sensor, body.colour, body.filter = True, "sandybrown", parts
         space.add(body)
         self.eyes = []
         for side, angle in (("left", q0[0]), ("right", q0[1])):
             eye = pymunk.Body(R.M_EYE, R.I_EYE)
             eye.angle, eye.position = angle, R.eye_position(side)
             pupil = pymunk.Segment(eye, (0, 0), (R.L_EYE, 0), 0.012)
-            pupil.sensor, pupil.colour = True, "black"
+            pupil.sensor, pupil.colour, pupil.filter = True, "black", parts
             space.add(eye, pupil, pymunk.PivotJoint(static, eye, eye.position),
                       pymunk.RotaryLimitJoint(static, eye, -R.EYE_LIMIT, R.EYE_LIMIT))
             self.eyes.append(eye)
@@ -135,69 +140,137 @@ class RogerScene(Scene):
         for side, (i, j), ctype in (("left", (2, 3), _LEFT_HAND), ("right", (4, 5), _RIGHT_HAND)):
             l1, l2, hand = add_two_link_arm(space, self.model, R.shoulder_position(side), (q0[i], q0[j]),
                                             colour="royalblue", hand_radius=R.R_TACTILE)
+            for shape in l1.shapes | l2.shapes:
+                shape.filter = parts
             hand.collision_type = ctype
-            hand.filter = pymunk.ShapeFilter(group=1)   # Roger's parts never collide with each other
+            hand.filter = pymunk.ShapeFilter(group=1, categories=_HAND_CATEGORY)
             self.links += [l1, l2]
         self.ball_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.ball_body.position = _PARKED
         ball_shape = pymunk.Circle(self.ball_body, R.R_BALL)
         ball_shape.collision_type, ball_shape.colour = _BALL, "red"
+        ball_shape.filter = pymunk.ShapeFilter(categories=_HAND_CATEGORY, mask=_HAND_CATEGORY)
         space.add(self.ball_body, ball_shape)
         self.ball = None
-        self.contact = [False, False]
         self.contact_force = [0.0, 0.0]
-        for k, ctype in enumerate((_LEFT_HAND, _RIGHT_HAND)):
-            space.on_collision(ctype, _BALL, begin=self._touch(k, True), separate=self._touch(k, False),
-                               post_solve=self._push(k))
-        self.limits = bool(torque_limits) or None
+        self._touch = (ContactWatch(space, _LEFT_HAND, _BALL), ContactWatch(space, _RIGHT_HAND, _BALL))
+        self.limits = bool(torque_limits)
+        self._step = stepper(space)
         self._bind()
         if ball is not None:
             self.place_ball(*ball)
 
-    # contact callbacks (pymunk calls them during the step)
-    def _touch(self, k, state):
-        def callback(arbiter, space, data):
-            self.contact[k] = state
-            if not state:
-                self.contact_force[k] = 0.0
-        return callback
+    @property
+    def contact(self):
+        """``[left, right]``: each hand touches the ball (since the step in which the touch began)."""
+        return [w.touching for w in self._touch]
 
-    def _push(self, k):
-        forces = self.contact_force
+    def default_controller(self):
+        """Return Roger's look-then-reach behaviour, searching with its eyes when it sees no ball.
 
-        def callback(arbiter, space, data):
-            forces[k] = arbiter.total_impulse.length / self._h
-        return callback
+        Returns
+        -------
+        sim.reach.LookAndReach
 
-    _h = R.DT
+        Examples
+        --------
+        >>> RogerScene().default_controller().phase
+        'look'
+        """
+        from .reach import LookAndReach
+        return LookAndReach(search=True)
 
-    def step(self, dt):
-        n = self.substeps
-        self._h = h = dt / n
-        if self._direct_step is None:
-            # the first step goes through pymunk (it checks the bodies it has not seen yet)
-            for _ in range(n):
-                self.space.step(h)
-            self._direct_step = _cp.cpSpaceStep
-        else:
-            # Roger's collision callbacks never add or remove objects, so Chipmunk can be
-            # stepped directly, without pymunk's bookkeeping around it.
-            ptr, direct = self.space._space, self._direct_step
-            for _ in range(n):
-                direct(ptr, h)
-        self.time += dt
-
-    _direct_step = None
+    def set_step(self, dt):
+        super().set_step(dt)
+        self._bind()
 
     def place_ball(self, x, y):
-        """Put the ball at ``(x, y)`` (m, inside the world and clear of Roger's body)."""
+        """Put the ball at ``(x, y)`` (m, inside the world and clear of Roger's body).
+
+        Parameters
+        ----------
+        x, y : float
+            Ball centre in m, world frame.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        ValueError
+            Outside the world, or overlapping Roger's body.
+
+        Examples
+        --------
+        >>> scene = RogerScene(); scene.place_ball(0.8, -0.6); scene.ball
+        (0.8, -0.6)
+        """
         xmin, xmax, ymin, ymax = R.WORLD
         if not (xmin <= x <= xmax and ymin <= y <= ymax):
-            raise ValueError(f"ball position ({x}, {y}) is outside the world {R.WORLD}")
+            raise ValueError(f"ball position ({x:.2f}, {y:.2f}) m is outside the world {R.WORLD}")
         if math.hypot(x, y) < R.R_BASE + R.R_BALL:
-            raise ValueError(f"ball position ({x}, {y}) overlaps Roger's body")
+            raise ValueError(f"ball position ({x:.2f}, {y:.2f}) m overlaps Roger's body")
         self.ball = (float(x), float(y))
         self.ball_body.position = self.ball
+
+    def place_target(self, x, y):
+        """The scene's target is the ball: the same as :meth:`place_ball`.
+
+        Parameters
+        ----------
+        x, y : float
+            Ball centre in m.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> scene = RogerScene(); scene.place_target(0.8, 0.5); scene.ball
+        (0.8, 0.5)
+        """
+        self.place_ball(x, y)
+
+    def target_problem(self, x, y):
+        """Say why Roger's look-then-reach cannot touch a ball at ``(x, y)``, or return None.
+
+        Both eyes must centre the ball (they turn at most ``EYE_LIMIT`` either side) before
+        Roger triangulates, and the arm nearer the ball must reach its centre.
+
+        Parameters
+        ----------
+        x, y : float
+            Ball centre in m.
+
+        Returns
+        -------
+        str or None
+            The reason, for the user; None when Roger can see and reach the ball there.
+
+        Examples
+        --------
+        >>> scene = RogerScene()
+        >>> scene.target_problem(0.8, -0.63) is None
+        True
+        >>> scene.target_problem(-0.8, 0.5)
+        'Roger cannot look there: the ball is 152 deg off the left eye, and the eyes turn 90 deg at most'
+        >>> scene.target_problem(0.2, 1.5)
+        'out of reach: the ball is 1.34 m from the left shoulder, the arm reaches 1.00 m'
+        """
+        for eye in ("left", "right"):
+            ex, ey = R.eye_position(eye)
+            bearing = math.degrees(math.atan2(y - ey, x - ex))
+            if abs(bearing) > math.degrees(R.EYE_LIMIT) - 1.0:
+                return (f"Roger cannot look there: the ball is {abs(bearing):.0f} deg off the {eye} eye, "
+                        f"and the eyes turn {math.degrees(R.EYE_LIMIT):.0f} deg at most")
+        arm = R.choose_arm(x, y)
+        sx, sy = R.shoulder_position(arm)
+        d, reach = math.hypot(x - sx, y - sy), R.L_ARM1 + R.L_ARM2
+        if d > reach:
+            return f"out of reach: the ball is {d:.2f} m from the {arm} shoulder, the arm reaches {reach:.2f} m"
+        return None
 
     def remove_ball(self):
         """Take the ball out of the world.
@@ -217,37 +290,59 @@ class RogerScene(Scene):
         self.ball_body.position = _PARKED
 
     def _bind(self):
-        # Closures over Chipmunk accessors: the hot path of every run.
-        set_t = _cp.cpBodySetTorque
+        # Closures over the direct body functions: the hot path of every run.
+        handles, get_a, get_w, set_t = body_functions(self.eyes + self.links)
+        p1, p2, pa, pb, pc, pd = handles
+        self._handles = handles
         clip = R.motor_torque_limits
         limits = self.limits
-
-        get_a, get_w = _cp.cpBodyGetAngle, _cp.cpBodyGetAngularVelocity
-        p1, p2, pa, pb, pc, pd = (b._body for b in self.eyes + self.links)
+        lead = self.lead
+        step, n, h = self._step, self.substeps, (self.dt or 1e-3) / self.substeps
+        touch_left, touch_right = self._touch
+        force = self.contact_force
 
         def read():
             e1, e2, a, b, c, d = get_a(p1), get_a(p2), get_a(pa), get_a(pb), get_a(pc), get_a(pd)
             w1, w2, wa, wb, wc, wd = get_w(p1), get_w(p2), get_w(pa), get_w(pb), get_w(pc), get_w(pd)
-            return [e1, e2, a, b - a, c, d - c], [w1, w2, wa, wb - wa, wc, wd - wc]
+            return ([e1 + lead * w1, e2 + lead * w2, a + lead * wa, b - a + lead * (wb - wa), c + lead * wc,
+                     d - c + lead * (wd - wc)],
+                    [w1, w2, wa, wb - wa, wc, wd - wc])
 
         def actuate(torques, qd=None):
             if len(torques) != 6:
                 raise ValueError(f"Roger takes 6 torques ({', '.join(R.DOF_NAMES)}), got {len(torques)}")
-            if limits is None:
-                tau = [float(v) for v in torques]
+            if limits:
+                tau = clip(torques, qd if qd is not None else read()[1])
             else:
-                if qd is None:
-                    qd = read()[1]
-                tau = clip(torques, qd)
-            set_t(p1, tau[0])
-            set_t(p2, tau[1])
-            set_t(pa, tau[2] - tau[3])            # the elbow motor reacts on the upper arm
-            set_t(pb, tau[3])
-            set_t(pc, tau[4] - tau[5])
-            set_t(pd, tau[5])
+                tau = [float(v) for v in torques]
+            t0, t1, t2, t3, t4, t5 = tau
+            set_t(p1, t0)
+            set_t(p2, t1)
+            set_t(pa, t2 - t3)            # the elbow motor reacts on the upper arm
+            set_t(pb, t3)
+            set_t(pc, t4 - t5)
+            set_t(pd, t5)
             return tau
 
-        self.read, self.actuate = read, actuate
+        bound_dt = self.dt
+
+        def do_step(dt):
+            if dt != bound_dt:              # a new step length: rebind for it (and use the new functions)
+                if dt != self.dt:
+                    self.set_step(dt)
+                self.step(dt)
+                return
+            if n == 1:
+                step(h)
+            else:
+                for _ in range(n):
+                    step(h)
+            self.time += dt
+            # contact forces of this step: impulse over the (last) pymunk step
+            force[0] = touch_left.impulse() / h if touch_left.touching else 0.0
+            force[1] = touch_right.impulse() / h if touch_right.touching else 0.0
+
+        self.read, self.actuate, self.step = read, actuate, do_step
 
     def read(self):  # replaced per instance by _bind (kept for the documentation)
         """Return ``(q, qd)`` in ``DOF_NAMES`` order."""
@@ -257,13 +352,19 @@ class RogerScene(Scene):
         """Clip ``torques`` to the motors' torque-speed lines and apply them; return the clipped ones."""
         raise AssertionError("bound in __init__")
 
+    def step(self, dt):
+        """Advance by ``dt`` and take the contact forces of the step."""
+        raise AssertionError("bound in __init__")
+
     def sense(self, t):
         q, qd = self.read()
-        c, f = self.contact, self.contact_force
-        return RogerSensors(t, q, qd, (c[0], c[1]), (f[0], f[1]), self.ball)
+        left, right = self._touch
+        f = self.contact_force
+        return RogerSensors(t, q, qd, (left.touching, right.touching), (f[0], f[1]), self.ball)
 
     def probe(self):
-        return (self.contact_force[0], self.contact_force[1])
+        f = self.contact_force
+        return (f[0], f[1])
 
     def draw_items(self):
         items = super().draw_items()

@@ -40,6 +40,7 @@ class Simulation:
         self.torques = [0.0] * len(scene.dof_names)
         self.reference = None
         self.steps = 0
+        scene.set_step(dt)
 
     def advance(self, n_steps, events=None):
         """Advance the simulation by ``n_steps`` steps, continuing the delay line and control phase.
@@ -69,30 +70,35 @@ class Simulation:
         events = events or {}
         rec = self.recorder
         # local names: this loop is the simulator's hot path
-        read, actuate, sense, probe, step = scene.read, scene.actuate, scene.sense, scene.probe, scene.step
+        read, actuate, sense, step = scene.read, scene.actuate, scene.sense, scene.step
+        probe = scene.probe if scene.probe_names else None
         append = rec.rows.append
         rec._arrays = None
-        has_probe = bool(scene.probe_names)
-        period, k0 = self.control_period, self.steps
+        period, latency, k0 = self.control_period, self.latency, self.steps
         torques, reference = self.torques, self.reference
         t0 = scene.time
         for k in range(n_steps):
             t = t0 + k * dt
-            if k in events:
+            if events and k in events:
                 events[k](scene)
                 rec.mark(t, getattr(events[k], "__name__", "event"))
-            if (k0 + k) % period == 0:
+            if period == 1 or (k0 + k) % period == 0:
                 reading = sense(t)
-                delay.append(reading)
-                torques = controller(t, delay[0])
+                if latency:
+                    delay.append(reading)
+                    reading_used = delay[0]
+                else:
+                    reading_used = reading
+                torques = controller(t, reading_used)
                 reference = getattr(controller, "reference", None)
                 if reference is not None:
                     reference = list(reference)
                 q, qd = reading.q, reading.qd
             else:
                 q, qd = read()
+            # the torques computed from this step's reading act during this step (see Scene)
             applied = actuate(torques, qd)
-            append((t, q, qd, reference, applied, probe() if has_probe else ()))
+            append((t, q, qd, reference, applied, probe() if probe else ()))
             step(dt)
         self.steps += n_steps
         self.torques, self.reference = torques, reference

@@ -2,52 +2,14 @@
 from __future__ import annotations
 
 import pymunk
-from pymunk._chipmunk import lib as _cp
 
-__all__ = ["Scene", "Sensors", "joint_torque", "body_accessors"]
+__all__ = ["Scene", "Sensors", "REGISTRY", "DEFAULT_DT"]
 
+#: Step length a scene assumes until the runner tells it otherwise (:meth:`Scene.set_step`), s.
+DEFAULT_DT = 1e-3
 
-def body_accessors(bodies):
-    """Return fast ``(angles, rates, set_torques)`` functions for a list of pymunk bodies.
-
-    They call Chipmunk directly instead of going through pymunk's property wrappers,
-    which costs about a tenth (the runner reads and drives every body at every step).
-
-    Parameters
-    ----------
-    bodies : sequence of pymunk.Body
-        Bodies, in the order the functions use.
-
-    Returns
-    -------
-    tuple of callable
-        ``angles() -> list``, ``rates() -> list``, ``set_torques(list)``.
-
-    Examples
-    --------
-    >>> b = pymunk.Body(1.0, 1.0); b.angle = 0.5
-    >>> angles, rates, set_torques = body_accessors([b])
-    >>> angles(), rates()
-    ([0.5], [0.0])
-    >>> set_torques([2.0]); b.torque
-    2.0
-    """
-    ptrs = [b._body for b in bodies]      # keep the bodies alive through the list below
-    get_a, get_w, set_t = _cp.cpBodyGetAngle, _cp.cpBodyGetAngularVelocity, _cp.cpBodySetTorque
-    keep = list(bodies)
-
-    def angles():
-        return [get_a(p) for p in ptrs]
-
-    def rates():
-        return [get_w(p) for p in ptrs]
-
-    def set_torques(values):
-        for p, v in zip(ptrs, values):
-            set_t(p, v)
-
-    angles.bodies = rates.bodies = set_torques.bodies = keep
-    return angles, rates, set_torques
+#: Every scene class with a name, by that name: a subclass registers itself when it is defined.
+REGISTRY = {}
 
 
 class Sensors:
@@ -92,34 +54,6 @@ class Sensors:
         return f"Sensors(t={self.t:.4f}, q={self.q}, qd={self.qd}{', ' if extra else ''}{extra})"
 
 
-def joint_torque(parent, child, tau):
-    """Apply a joint torque ``tau`` between two pymunk bodies (child positive, parent reaction).
-
-    Parameters
-    ----------
-    parent, child : pymunk.Body
-        The bodies the joint connects; a static parent takes no torque.
-    tau : float
-        Torque in N m, counter-clockwise positive on the child.
-
-    Returns
-    -------
-    None
-        The torque is added to the bodies' accumulated ``torque`` for the next space step.
-
-    Examples
-    --------
-    >>> space = pymunk.Space()
-    >>> link = pymunk.Body(1.0, 1.0)
-    >>> joint_torque(space.static_body, link, 2.5)
-    >>> link.torque
-    2.5
-    """
-    child.torque = child.torque + tau
-    if parent.body_type == pymunk.Body.DYNAMIC:
-        parent.torque = parent.torque - tau
-
-
 class Scene:
     """Base class of the simulator's scenes.
 
@@ -128,6 +62,18 @@ class Scene:
     :meth:`sense`. The runner (:func:`sim.run`) calls, every step,
     ``read()``, ``actuate(torques, qd)`` and then ``step(dt)``; every control period ``sense(t)``.
     The base constructor takes no parameters: it makes an empty space without gravity at time 0.
+
+    A scene describes itself: a subclass that sets ``name`` is registered under it when the
+    class is defined (``course sim NAME`` and :func:`sim.scenes.build` find it there), its
+    :meth:`default_controller` is what the viewer and the command line run, and a scene with
+    something to click on (Roger's ball) names it in ``target`` and moves it in
+    :meth:`place_target`.
+
+    Timing: pymunk moves the bodies with the rates of the previous step and then changes the
+    rates by this step's torques. A scene therefore reports each position half a pymunk step
+    ahead of the bodies (``q = angle + h/2 rate``, :attr:`lead`): with that reading the torque a
+    controller computes from reading ``k`` acts during step ``k``, and a torque held over a step
+    moves ``q`` by exactly ``h qd + h^2 a / 2`` (the zero-order hold of a real motor driver).
 
     Attributes
     ----------
@@ -145,6 +91,14 @@ class Scene:
         ``(xmin, xmax, ymin, ymax)`` of the drawing, in m.
     substeps : int
         pymunk steps per simulation step (each of ``dt / substeps``).
+    target : str or None
+        What :meth:`place_target` moves (``"ball"``), or None for a scene without a target.
+    default_target : tuple of float or None
+        Where the command line puts the target when none is given, m.
+    lead : float
+        Half a pymunk step, s: how far ahead of the bodies positions are reported.
+    dt : float or None
+        The step length the runner announced (:meth:`set_step`); None before that.
 
     Examples
     --------
@@ -167,11 +121,119 @@ class Scene:
     probe_units = ()
     bounds = (-1.0, 1.0, -1.0, 1.0)
     substeps = 1
+    target = None
+    default_target = None
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if "name" in cls.__dict__:
+            REGISTRY[cls.name] = cls
 
     def __init__(self):
         self.space = pymunk.Space()
         self.space.gravity = (0.0, 0.0)
         self.time = 0.0
+        self.dt = None
+
+    @property
+    def lead(self):
+        """Half a pymunk step in s (``dt / substeps / 2``; 1 ms steps until :meth:`set_step` says otherwise)."""
+        return 0.5 * (self.dt or DEFAULT_DT) / self.substeps
+
+    def set_step(self, dt):
+        """Tell the scene the step length the runner will use (it sets :attr:`lead`).
+
+        The runner calls it before the first step; :meth:`step` calls it when ``dt`` changes.
+
+        Parameters
+        ----------
+        dt : float
+            Step length in s.
+
+        Returns
+        -------
+        None
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> scene = DirectDriveScene(); scene.set_step(2e-3); scene.lead
+        0.001
+        """
+        self.dt = dt
+
+    def default_controller(self):
+        """Return a controller that shows the scene doing something sensible.
+
+        Returns
+        -------
+        callable
+            ``controller(t, sensors) -> torques``.
+
+        Raises
+        ------
+        NotImplementedError
+            For a scene that does not define one.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> DirectDriveScene().default_controller().reference
+        [1.0]
+        """
+        raise NotImplementedError(f"scene {self.name!r} has no default controller")
+
+    def place_target(self, x, y):
+        """Move the scene's target (``target`` names it) to ``(x, y)``.
+
+        Parameters
+        ----------
+        x, y : float
+            Target position in m, world frame.
+
+        Returns
+        -------
+        None
+
+        Raises
+        ------
+        ValueError
+            Where the target cannot go (outside the world, inside the robot), or for a scene
+            without a target.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> DirectDriveScene().place_target(0.1, 0.2)
+        Traceback (most recent call last):
+        ...
+        ValueError: scene 'direct_drive' has nothing to place
+        """
+        raise ValueError(f"scene {self.name!r} has nothing to place")
+
+    def target_problem(self, x, y):
+        """Say why the target would not be useful at ``(x, y)``, or return None.
+
+        :meth:`place_target` refuses positions where the target cannot be; this is the softer
+        question a viewer asks after a click (Roger: can it see the ball there, can an arm reach it).
+
+        Parameters
+        ----------
+        x, y : float
+            Position in m, world frame.
+
+        Returns
+        -------
+        str or None
+            A sentence for the user, or None when nothing stands in the way.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> DirectDriveScene().target_problem(0.0, 0.0) is None
+        True
+        """
+        return None
 
     # -- interface used by the runner -------------------------------------------------
     def read(self):
@@ -180,7 +242,8 @@ class Scene:
         Returns
         -------
         q, qd : list of float
-            Positions (rad, or the unit in ``dof_units``) and rates, in ``dof_names`` order.
+            Positions (rad, or the unit in ``dof_units``) and rates, in ``dof_names`` order;
+            positions are reported :attr:`lead` ahead of the bodies (see the class notes).
 
         Examples
         --------
@@ -274,6 +337,8 @@ class Scene:
         >>> round(scene.time, 6)
         0.004
         """
+        if dt != self.dt:
+            self.set_step(dt)
         n = self.substeps
         if n == 1:
             self.space.step(dt)
@@ -283,26 +348,7 @@ class Scene:
                 self.space.step(h)
         self.time += dt
 
-    # -- optional -----------------------------------------------------------------------
-    def place_ball(self, x, y):
-        """Move the scene's target object to ``(x, y)`` (scenes without one ignore it).
-
-        Parameters
-        ----------
-        x, y : float
-            Target position in m, world frame.
-
-        Returns
-        -------
-        None
-
-        Examples
-        --------
-        >>> from sim.direct_drive import DirectDriveScene
-        >>> DirectDriveScene().place_ball(0.1, 0.2) is None
-        True
-        """
-
+    # -- drawing ------------------------------------------------------------------------
     def draw_items(self):
         """List what a viewer draws, in metres.
 

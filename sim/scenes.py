@@ -1,24 +1,34 @@
-"""The catalogue of scenes by name, with a default controller each, for the viewer and the command line."""
+"""The catalogue of scenes by name, for the viewer and the command line, built from the scene classes.
+
+A scene class registers itself under its ``name`` when it is defined (:class:`sim.scene.Scene`)
+and carries its own default controller and target, so adding a scene means writing its class:
+in a module of this package (found here by looking through the package), in a test, or in a
+notebook. Nothing else lists the scenes.
+"""
 from __future__ import annotations
 
-from .controllers import PD
-from .dc_motor import DCMotorGearScene
-from .direct_drive import DirectDriveScene
-from .reach import LookAndReach
-from .roger import RogerScene
-from .tendon_finger import TendonFingerScene
-from .two_link_arm import TwoLinkArmScene
+import importlib
+import pkgutil
+
+from .scene import REGISTRY
 
 __all__ = ["SCENES", "build", "default_controller"]
 
-#: Scene classes by the name ``course sim NAME`` takes.
-SCENES = {
-    "direct_drive": DirectDriveScene,
-    "dc_motor": DCMotorGearScene,
-    "tendon_finger": TendonFingerScene,
-    "two_link_arm": TwoLinkArmScene,
-    "roger": RogerScene,
-}
+#: Modules of the package that hold no scene and import a plotting or window library.
+_NOT_SCENES = frozenset({"draw", "notebook", "viewer", "scenes"})
+
+
+def _import_scene_modules():
+    package = __name__.rpartition(".")[0]
+    for info in pkgutil.iter_modules(importlib.import_module(package).__path__):
+        if info.name not in _NOT_SCENES and not info.name.startswith("_"):
+            importlib.import_module(f"{package}.{info.name}")
+
+
+_import_scene_modules()
+
+#: Scene classes by the name ``course sim NAME`` takes (the live registry: later classes appear too).
+SCENES = REGISTRY
 
 
 def build(name, **kwargs):
@@ -35,23 +45,28 @@ def build(name, **kwargs):
     -------
     sim.scene.Scene
 
+    Raises
+    ------
+    KeyError
+        For a name no scene class has.
+
     Examples
     --------
     >>> build("direct_drive").dof_names
     ('theta',)
     """
     if name not in SCENES:
-        raise KeyError(f"no scene named {name!r}; the scenes are {', '.join(SCENES)}")
+        raise KeyError(f"no scene named {name!r}; the scenes are {', '.join(sorted(SCENES))}")
     return SCENES[name](**kwargs)
 
 
 def default_controller(scene):
-    """Return a controller that shows the scene doing something sensible.
+    """Return the scene's own demonstration controller (:meth:`sim.scene.Scene.default_controller`).
 
     Parameters
     ----------
     scene : sim.scene.Scene
-        A scene from :data:`SCENES`.
+        Any scene.
 
     Returns
     -------
@@ -65,23 +80,4 @@ def default_controller(scene):
     >>> rec.reference[0].round(2)
     array([ 1. , -1.2])
     """
-    if isinstance(scene, RogerScene):
-        return LookAndReach()
-    if isinstance(scene, DirectDriveScene):
-        return PD([scene.inertia * 100.0], [scene.inertia * 10.0], [1.0])
-    if isinstance(scene, DCMotorGearScene):
-        return PD([200.0], [5.0], [1.0])            # volts per radian of load error
-    if isinstance(scene, TendonFingerScene):
-        hold = scene.finger.pulley[0] * float(scene.force[0])
-
-        class Finger:
-            reference = [float("nan"), float("nan"), 0.5]
-
-            def __call__(self, t, s):
-                # PD on the joint angle, damped on the motors' differential speed
-                u = 0.5 * (0.5 - s.q[2]) - 0.06 * (s.qd[0] - s.qd[1]) / 2
-                return [hold + u / 2, hold - u / 2, 0.0]
-        return Finger()
-    if isinstance(scene, TwoLinkArmScene):
-        return PD([4.0, 2.0], [0.8, 0.3], [1.0, -1.2], wrap=True)
-    raise TypeError(f"no default controller for {type(scene).__name__}")
+    return scene.default_controller()

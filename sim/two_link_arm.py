@@ -8,6 +8,7 @@ import pymunk
 
 from course.models.two_link_arm import TwoLinkArm
 
+from .controllers import PD
 from .scene import Scene
 
 __all__ = ["TwoLinkArmScene", "add_two_link_arm", "MIN_MOMENT"]
@@ -114,10 +115,25 @@ class TwoLinkArmScene(Scene):
         self.max_torque = tuple(max_torque)
         self.link1, self.link2, _ = add_two_link_arm(self.space, self.model, (0.0, 0.0), q0)
 
+    def default_controller(self):
+        """Return a PD law that swings the arm to (1.0, -1.2) rad, errors wrapped.
+
+        Returns
+        -------
+        sim.controllers.PD
+
+        Examples
+        --------
+        >>> TwoLinkArmScene().default_controller().reference
+        [1.0, -1.2]
+        """
+        return PD([4.0, 2.0], [0.8, 0.3], [1.0, -1.2], wrap=True)
+
     def read(self):
         a1, a2 = self.link1.angle, self.link2.angle
         w1, w2 = self.link1.angular_velocity, self.link2.angular_velocity
-        return [a1, a2 - a1], [w1, w2 - w1]
+        lead = self.lead
+        return [a1 + lead * w1, a2 - a1 + lead * (w2 - w1)], [w1, w2 - w1]
 
     def actuate(self, torques, qd=None):
         m1, m2 = self.max_torque

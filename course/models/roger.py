@@ -187,20 +187,25 @@ def motor_torque_limits(torques, speeds, stall_torque=STALL_TORQUE, no_load_spee
     >>> motor_torque_limits([0.1, -9.0], [0.0, 0.0])
     [0.1, -2.7]
     """
+    if stall_torque is STALL_TORQUE and no_load_speed is NO_LOAD_SPEED:
+        lines = _ROGER_LINES
+    else:
+        lines = [(stall, stall / free) for stall, free in zip(stall_torque, no_load_speed)]
     out = []
     append = out.append
-    for tau, omega, stall, free in zip(torques, speeds, stall_torque, no_load_speed):
-        limit = stall
-        if tau * omega > 0.0:                  # driving along the motion: the line applies
-            limit = stall - stall * abs(omega) / free
-            if limit < 0.0:
-                limit = 0.0
-        if tau > limit:
-            tau = limit
-        elif tau < -limit:
-            tau = -limit
-        append(tau)
+    # written for speed: the simulator clips six torques at every step
+    for tau, omega, (stall, slope) in zip(torques, speeds, lines):
+        limit = stall - slope * abs(omega) if tau * omega > 0.0 else stall   # along the motion: the line
+        if -limit <= tau <= limit:
+            append(tau)
+        elif limit <= 0.0:                      # beyond the no-load speed: no drive at all
+            append(0.0)
+        else:
+            append(limit if tau > 0.0 else -limit)
     return out
+
+
+_ROGER_LINES = [(stall, stall / free) for stall, free in zip(STALL_TORQUE, NO_LOAD_SPEED)]
 
 
 def motor_torque_limit(tau, omega, stall_torque, no_load_speed):

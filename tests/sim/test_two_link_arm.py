@@ -46,7 +46,9 @@ def test_roger_arm_matches_lagrangian_model(side):
     expected = _lagrangian(scene.model, q0[i:i + 2], ref[i:i + 2], 2.0, 1e-3)
     err = np.max(np.abs(rec.actual[:, i:i + 2] - expected))
     assert err < 0.01
-    # the elbow pivot stays together: the hand is where forward kinematics puts it
-    hand = scene.links[i - 1].local_to_world((R.L_ARM2, 0.0))
+    # the elbow pivot stays together: the hand is where forward kinematics of the bodies' angles puts it
+    upper, fore = scene.links[i - 2], scene.links[i - 1]
+    hand = fore.local_to_world((R.L_ARM2, 0.0))
     sx, sy = R.shoulder_position(side)
-    assert math.dist(hand, forward_kinematics(R.ARM, scene.read()[0][i:i + 2]) + (sx, sy)) < 1e-4
+    body_q = (upper.angle, fore.angle - upper.angle)
+    assert math.dist(hand, forward_kinematics(R.ARM, body_q) + (sx, sy)) < 1e-4
