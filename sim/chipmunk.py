@@ -9,8 +9,10 @@ public API: slower, never wrong. ``tests/sim/test_chipmunk.py`` fails on a pymun
 this file has been checked against the new version and the constant raised.
 
 What is used: ``pymunk._chipmunk.lib`` (``cpBodyGetAngle``, ``cpBodyGetAngularVelocity``,
-``cpBodySetTorque``, ``cpSpaceStep``, ``cpArbiterTotalImpulse``), ``Body._body``,
-``Space._space`` and ``Arbiter._arbiter``.
+``cpBodySetTorque``, ``cpSpaceStep``, ``cpArbiterTotalImpulse``, ``cpSpaceEachBody`` with
+``pmSpaceBodyGetIteratorFuncBatched``), ``pymunk._chipmunk.ffi``, ``Body._body``, ``Space._space``,
+``Arbiter._arbiter`` and ``pymunk.batch.Buffer._float_arr``/``_int_arr`` (the batch module's own
+machinery, called without its per-call set-up).
 """
 from __future__ import annotations
 
@@ -19,15 +21,18 @@ import operator
 
 import pymunk
 
-__all__ = ["TESTED_PYMUNK_VERSION", "DIRECT", "body_functions", "body_accessors", "stepper", "ContactWatch"]
+__all__ = ["TESTED_PYMUNK_VERSION", "DIRECT", "body_functions", "body_accessors", "state_reader", "torque_writer",
+           "step_function",
+           "stepper",
+           "ContactWatch"]
 
 #: The pymunk version the direct calls below were checked against.
 TESTED_PYMUNK_VERSION = "7.3.1"
 
 try:
-    from pymunk._chipmunk import lib as _lib
+    from pymunk._chipmunk import ffi as _ffi, lib as _lib
 except ImportError:                       # pragma: no cover - a pymunk without its cffi module
-    _lib = None
+    _ffi = _lib = None
 
 #: True when the direct Chipmunk calls are used (the tested pymunk), False on the public-API fallback.
 DIRECT = _lib is not None and pymunk.version == TESTED_PYMUNK_VERSION
@@ -112,12 +117,171 @@ def body_accessors(bodies, direct=None):
     return angles, rates, set_torques
 
 
-def stepper(space, direct=None):
-    """Return ``step(h)``, which advances ``space`` by ``h`` seconds.
+def state_reader(space, bodies, direct=None):
+    """Return ``fetch()``, which reads the angle and rate of every body in ``bodies`` at once.
+
+    The direct form gets the state of all the space's bodies in one Chipmunk call (pymunk's batch
+    machinery). It needs ``bodies`` to be the first bodies added to the space, in that order, and
+    the space to lose no body afterwards; otherwise (or on the public-API fallback) the bodies are
+    read one by one.
+
+    Parameters
+    ----------
+    space : pymunk.Space
+        The space holding the bodies.
+    bodies : sequence of pymunk.Body
+        The bodies to read.
+    direct : bool, optional
+        As for :func:`body_functions`.
+
+    Returns
+    -------
+    callable
+        ``fetch() -> list``: ``[angle_0, rate_0, angle_1, rate_1, ...]`` (rad, rad/s).
+
+    Examples
+    --------
+    >>> space = pymunk.Space()
+    >>> a, b = pymunk.Body(1.0, 1.0), pymunk.Body(1.0, 1.0); b.angle, b.angular_velocity = 0.5, 2.0
+    >>> space.add(a, b)
+    >>> state_reader(space, [a, b])()
+    [0.0, 0.0, 0.5, 2.0]
+    """
+    bodies = list(bodies)
+    n = 2 * len(bodies)
+
+    def one_by_one():
+        out = []
+        for b in bodies:
+            out += (b.angle, b.angular_velocity)
+        return out
+    if not (DIRECT if direct is None else direct):
+        return one_by_one
+    from pymunk import batch
+
+    buffer = batch.Buffer()
+    order = batch.BodyFields.BODY_ID | batch.BodyFields.ANGLE
+    batch.get_space_bodies(space, order, buffer)
+    ids = list(memoryview(buffer.int_buf()).cast("P"))
+    if ids[:len(bodies)] != [b.id for b in bodies]:
+        return one_by_one
+    data = _ffi.new("pmBatchedData *")
+    data.fields = (batch.BodyFields.ANGLE | batch.BodyFields.ANGULAR_VELOCITY).value
+    data.floatArray, data.intArray = buffer._float_arr, buffer._int_arr
+    floats = buffer._float_arr             # Chipmunk owns (and may grow) its array: read .arr each time
+    each, iterator, handle, unpack = (_lib.cpSpaceEachBody, _ffi.addressof(_lib, "pmSpaceBodyGetIteratorFuncBatched"),
+                                      space._space, _ffi.unpack)
+
+    def fetch():
+        floats.num = 0
+        each(handle, iterator, data)
+        return unpack(floats.arr, n)
+    fetch.keep = (space, buffer, data)
+    return fetch
+
+
+def torque_writer(space, bodies, direct=None):
+    """Return ``(torques, write)``: fill ``torques[i]`` for ``bodies[i]``, then ``write()`` sets them all.
+
+    The direct form sets the torque of every body of the space in one Chipmunk call (pymunk's
+    batch machinery); ``bodies`` must be the first bodies added to the space, in that order, and
+    the space must gain or lose no body afterwards. Otherwise (or on the public-API fallback) the
+    torques are set one by one.
+
+    Parameters
+    ----------
+    space : pymunk.Space
+        The space holding the bodies.
+    bodies : sequence of pymunk.Body
+        The bodies to drive.
+    direct : bool, optional
+        As for :func:`body_functions`.
+
+    Returns
+    -------
+    torques : array.array of float
+        One entry per body of ``bodies`` (and zeros after them for the space's other bodies), N m.
+    write : callable
+        ``write()`` applies them for the next step.
+
+    Examples
+    --------
+    >>> space = pymunk.Space()
+    >>> a, b = pymunk.Body(1.0, 1.0), pymunk.Body(1.0, 1.0); space.add(a, b)
+    >>> torques, write = torque_writer(space, [a, b])
+    >>> torques[0], torques[1] = 1.5, -2.0; write()
+    >>> a.torque, b.torque
+    (1.5, -2.0)
+    """
+    import array
+
+    bodies = list(bodies)
+    if DIRECT if direct is None else direct:
+        from pymunk import batch
+
+        buffer = batch.Buffer()
+        batch.get_space_bodies(space, batch.BodyFields.BODY_ID, buffer)
+        ids = list(memoryview(buffer.int_buf()).cast("P"))
+        if ids[:len(bodies)] == [b.id for b in bodies]:
+            torques = array.array("d", [0.0] * len(ids))     # one per body of the space, in its order
+            buffer.set_float_buf(torques)
+            data = _ffi.new("pmBatchedData *")
+            data.fields = batch.BodyFields.TORQUE.value
+            data.floatArray, data.intArray = buffer._float_arr, buffer._int_arr
+            floats = buffer._float_arr
+            each, iterator, handle = (_lib.cpSpaceEachBody, _ffi.addressof(_lib, "pmSpaceBodySetIteratorFuncBatched"),
+                                      space._space)
+
+            def write():
+                floats.num = 0          # the iterator reads from the start of the array
+                each(handle, iterator, data)
+            write.keep = (space, buffer, data, torques)
+            return torques, write
+    torques = array.array("d", [0.0] * len(bodies))
+
+    def write_one_by_one():
+        for body, value in zip(bodies, torques):
+            body.torque = value
+    return torques, write_one_by_one
+
+
+def step_function(space, direct=None):
+    """Return ``(step, handle)``: ``step(handle, h)`` advances ``space`` by ``h`` seconds.
 
     The direct form calls Chipmunk without pymunk's bookkeeping around it (the checks of new
     bodies, objects added from callbacks), so the space must be complete when this is called and
     its callbacks must not add or remove anything; the checks run once here.
+
+    Parameters
+    ----------
+    space : pymunk.Space
+        A space that gains no bodies, shapes or constraints from now on.
+    direct : bool, optional
+        As for :func:`body_functions`.
+
+    Returns
+    -------
+    step : callable
+        ``step(handle, h)``, ``h`` in s.
+    handle
+        What ``step`` takes (keep the space alive as long as the handle).
+
+    Examples
+    --------
+    >>> space = pymunk.Space()
+    >>> body = pymunk.Body(1.0, 1.0); body.angular_velocity = 2.0; space.add(body)
+    >>> step, handle = step_function(space); step(handle, 0.25)
+    >>> body.angle
+    0.5
+    """
+    space.step(0.0)                 # pymunk checks the bodies it has not seen (Chipmunk skips dt = 0)
+    if DIRECT if direct is None else direct:
+        return _lib.cpSpaceStep, space._space
+    return pymunk.Space.step, space
+
+
+def stepper(space, direct=None):
+    """Return ``step(h)``, which advances ``space`` by ``h`` seconds (see :func:`step_function`).
 
     Parameters
     ----------
@@ -139,15 +303,12 @@ def stepper(space, direct=None):
     >>> body.angle
     0.5
     """
-    space.step(0.0)                 # pymunk checks the bodies it has not seen (Chipmunk skips dt = 0)
-    if not (DIRECT if direct is None else direct):
-        return space.step
-    ptr, step = space._space, _lib.cpSpaceStep
+    step, handle = step_function(space, direct)
 
-    def direct_step(h):
-        step(ptr, h)
-    direct_step.space = space       # keeps the space (and so the pointer) alive
-    return direct_step
+    def step_space(h):
+        step(handle, h)
+    step_space.space = space        # keeps the space (and so the handle) alive
+    return step_space
 
 
 class ContactWatch:

@@ -31,8 +31,9 @@ class PD:
     """
 
     def __init__(self, kp, kd, reference, wrap=False):
-        self.kp, self.kd = list(kp), list(kd)
-        self.reference = list(reference)
+        # plain floats: numpy scalars would make every multiplication a numpy call
+        self.kp, self.kd = [float(v) for v in kp], [float(v) for v in kd]
+        self.reference = [float(v) for v in reference]
         self.wrap = wrap
         if not len(self.kp) == len(self.kd) == len(self.reference):
             raise ValueError(f"kp, kd and reference need one entry per DOF; got lengths "

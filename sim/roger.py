@@ -8,7 +8,7 @@ import pymunk
 
 from course.models import roger as R
 
-from .chipmunk import ContactWatch, body_functions, stepper
+from .chipmunk import ContactWatch, state_reader, step_function, torque_writer
 from .scene import Scene, Sensors
 from .two_link_arm import add_two_link_arm, MIN_MOMENT
 
@@ -16,8 +16,6 @@ __all__ = ["RogerScene", "RogerSensors"]
 
 _LEFT_HAND, _RIGHT_HAND, _BALL = 1, 2, 3
 _PARKED = (50.0, 50.0)       # where the ball waits when none is placed (far outside the world)
-# Collision categories: the ball meets only the hands (the rest of Roger is drawn, never touched).
-_HAND_CATEGORY, _BODY_CATEGORY = 0b01, 0b10
 
 
 class RogerSensors(Sensors):
@@ -122,40 +120,39 @@ class RogerScene(Scene):
         space = self.space
         space.collision_slop = 1e-4          # pymunk's default (0.1) is meant for pixels, not metres
         static = space.static_body
-        parts = pymunk.ShapeFilter(group=1, categories=_BODY_CATEGORY)   # Roger never touches himself
+        # Only the hands and the ball are in the space's shapes: Roger's body, pupils and links
+        # are drawn (Scene.decor) but touch nothing, and Chipmunk need not index them.
         body = pymunk.Circle(static, R.R_BASE)
-        body.sensor, body.colour, body.filter = True, "sandybrown", parts
-        space.add(body)
+        body.sensor, body.colour = True, "sandybrown"
+        self.decor.append(body)
         self.eyes = []
         for side, angle in (("left", q0[0]), ("right", q0[1])):
             eye = pymunk.Body(R.M_EYE, R.I_EYE)
             eye.angle, eye.position = angle, R.eye_position(side)
             pupil = pymunk.Segment(eye, (0, 0), (R.L_EYE, 0), 0.012)
-            pupil.sensor, pupil.colour, pupil.filter = True, "black", parts
-            space.add(eye, pupil, pymunk.PivotJoint(static, eye, eye.position),
-                      pymunk.RotaryLimitJoint(static, eye, -R.EYE_LIMIT, R.EYE_LIMIT))
+            pupil.sensor, pupil.colour = True, "black"
+            self.decor.append(pupil)
+            # no pivot: nothing pushes an eye sideways, so it only turns
+            space.add(eye, pymunk.RotaryLimitJoint(static, eye, -R.EYE_LIMIT, R.EYE_LIMIT))
             self.eyes.append(eye)
         self.model = replace(R.ARM, i1=MIN_MOMENT, i2=MIN_MOMENT)
         self.links = []
         for side, (i, j), ctype in (("left", (2, 3), _LEFT_HAND), ("right", (4, 5), _RIGHT_HAND)):
             l1, l2, hand = add_two_link_arm(space, self.model, R.shoulder_position(side), (q0[i], q0[j]),
-                                            colour="royalblue", hand_radius=R.R_TACTILE)
-            for shape in l1.shapes | l2.shapes:
-                shape.filter = parts
+                                            colour="royalblue", hand_radius=R.R_TACTILE, decor=self.decor)
             hand.collision_type = ctype
-            hand.filter = pymunk.ShapeFilter(group=1, categories=_HAND_CATEGORY)
+            hand.filter = pymunk.ShapeFilter(group=1)          # the hands never touch each other
             self.links += [l1, l2]
         self.ball_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.ball_body.position = _PARKED
         ball_shape = pymunk.Circle(self.ball_body, R.R_BALL)
         ball_shape.collision_type, ball_shape.colour = _BALL, "red"
-        ball_shape.filter = pymunk.ShapeFilter(categories=_HAND_CATEGORY, mask=_HAND_CATEGORY)
         space.add(self.ball_body, ball_shape)
         self.ball = None
         self.contact_force = [0.0, 0.0]
         self._touch = (ContactWatch(space, _LEFT_HAND, _BALL), ContactWatch(space, _RIGHT_HAND, _BALL))
         self.limits = bool(torque_limits)
-        self._step = stepper(space)
+        self._space_step = step_function(space)
         self._bind()
         if ball is not None:
             self.place_ball(*ball)
@@ -290,23 +287,29 @@ class RogerScene(Scene):
         self.ball_body.position = _PARKED
 
     def _bind(self):
-        # Closures over the direct body functions: the hot path of every run.
-        handles, get_a, get_w, set_t = body_functions(self.eyes + self.links)
-        p1, p2, pa, pb, pc, pd = handles
-        self._handles = handles
-        clip = R.motor_torque_limits
+        # Closures over the direct body functions: the hot path of every run (each call saved counts).
+        fetch = state_reader(self.space, self.eyes + self.links)     # [angle, rate] per body, one call
+        body_torque, write_torques = torque_writer(self.space, self.eyes + self.links)
+        clip = R.torque_limiter()
         limits = self.limits
         lead = self.lead
-        step, n, h = self._step, self.substeps, (self.dt or 1e-3) / self.substeps
+        space_step, space_handle = self._space_step
+        n, h = self.substeps, (self.dt or 1e-3) / self.substeps
         touch_left, touch_right = self._touch
         force = self.contact_force
 
         def read():
-            e1, e2, a, b, c, d = get_a(p1), get_a(p2), get_a(pa), get_a(pb), get_a(pc), get_a(pd)
-            w1, w2, wa, wb, wc, wd = get_w(p1), get_w(p2), get_w(pa), get_w(pb), get_w(pc), get_w(pd)
+            e1, w1, e2, w2, a, wa, b, wb, c, wc, d, wd = fetch()
             return ([e1 + lead * w1, e2 + lead * w2, a + lead * wa, b - a + lead * (wb - wa), c + lead * wc,
                      d - c + lead * (wd - wc)],
                     [w1, w2, wa, wb - wa, wc, wd - wc])
+
+        def sense(t):
+            e1, w1, e2, w2, a, wa, b, wb, c, wc, d, wd = fetch()
+            return RogerSensors(t, [e1 + lead * w1, e2 + lead * w2, a + lead * wa, b - a + lead * (wb - wa),
+                                    c + lead * wc, d - c + lead * (wd - wc)],
+                                [w1, w2, wa, wb - wa, wc, wd - wc],
+                                (touch_left.touching, touch_right.touching), (force[0], force[1]), self.ball)
 
         def actuate(torques, qd=None):
             if len(torques) != 6:
@@ -316,33 +319,57 @@ class RogerScene(Scene):
             else:
                 tau = [float(v) for v in torques]
             t0, t1, t2, t3, t4, t5 = tau
-            set_t(p1, t0)
-            set_t(p2, t1)
-            set_t(pa, t2 - t3)            # the elbow motor reacts on the upper arm
-            set_t(pb, t3)
-            set_t(pc, t4 - t5)
-            set_t(pd, t5)
+            body_torque[0] = t0
+            body_torque[1] = t1
+            body_torque[2] = t2 - t3            # the elbow motor reacts on the upper arm
+            body_torque[3] = t3
+            body_torque[4] = t4 - t5
+            body_torque[5] = t5
+            write_torques()
             return tau
 
         bound_dt = self.dt
 
-        def do_step(dt):
+        def step(dt):
             if dt != bound_dt:              # a new step length: rebind for it (and use the new functions)
                 if dt != self.dt:
                     self.set_step(dt)
                 self.step(dt)
                 return
             if n == 1:
-                step(h)
+                space_step(space_handle, h)
             else:
                 for _ in range(n):
-                    step(h)
+                    space_step(space_handle, h)
             self.time += dt
             # contact forces of this step: impulse over the (last) pymunk step
             force[0] = touch_left.impulse() / h if touch_left.touching else 0.0
             force[1] = touch_right.impulse() / h if touch_right.touching else 0.0
 
-        self.read, self.actuate, self.step = read, actuate, do_step
+        def cycle(torques, qd, dt):
+            # actuate, probe and step in one call (the runner's hot path): the same code as above
+            if dt != bound_dt or len(torques) != 6 or n != 1:
+                applied = actuate(torques, qd)
+                probes = (force[0], force[1])
+                self.step(dt)
+                return applied, probes
+            tau = clip(torques, qd) if limits else [float(v) for v in torques]
+            t0, t1, t2, t3, t4, t5 = tau
+            body_torque[0] = t0
+            body_torque[1] = t1
+            body_torque[2] = t2 - t3
+            body_torque[3] = t3
+            body_torque[4] = t4 - t5
+            body_torque[5] = t5
+            write_torques()
+            probes = (force[0], force[1])
+            space_step(space_handle, h)
+            self.time += dt
+            force[0] = touch_left.impulse() / h if touch_left.touching else 0.0
+            force[1] = touch_right.impulse() / h if touch_right.touching else 0.0
+            return tau, probes
+
+        self.read, self.sense, self.actuate, self.step, self.cycle = read, sense, actuate, step, cycle
 
     def read(self):  # replaced per instance by _bind (kept for the documentation)
         """Return ``(q, qd)`` in ``DOF_NAMES`` order."""
@@ -356,11 +383,9 @@ class RogerScene(Scene):
         """Advance by ``dt`` and take the contact forces of the step."""
         raise AssertionError("bound in __init__")
 
-    def sense(self, t):
-        q, qd = self.read()
-        left, right = self._touch
-        f = self.contact_force
-        return RogerSensors(t, q, qd, (left.touching, right.touching), (f[0], f[1]), self.ball)
+    def sense(self, t):  # replaced per instance by _bind
+        """Return a :class:`RogerSensors` reading at time ``t``."""
+        raise AssertionError("bound in __init__")
 
     def probe(self):
         f = self.contact_force

@@ -1,6 +1,7 @@
 """The fixed-step runner: physics every ``dt``, the controller every control period, readings delayed."""
 from __future__ import annotations
 
+import gc
 from collections import deque
 
 from .recorder import Recorder
@@ -66,43 +67,67 @@ class Simulation:
         >>> len(rec), rec.events[0][1]
         (3, '<lambda>')
         """
+        # The loop makes no reference cycles, but its many small lists would start the cyclic
+        # collector every few hundred steps, and each collection walks the growing recorder.
+        collecting = gc.isenabled()
+        gc.disable()
+        try:
+            self._loop(int(n_steps), events or {})
+        finally:
+            if collecting:
+                gc.enable()
+        return self.recorder
+
+    def _loop(self, n_steps, events):
         scene, controller, dt, delay = self.scene, self.controller, self.dt, self.delay
-        events = events or {}
         rec = self.recorder
         # local names: this loop is the simulator's hot path
-        read, actuate, sense, step = scene.read, scene.actuate, scene.sense, scene.step
-        probe = scene.probe if scene.probe_names else None
+        read, sense, cycle = scene.read, scene.sense, scene.cycle
         append = rec.rows.append
         rec._arrays = None
         period, latency, k0 = self.control_period, self.latency, self.steps
         torques, reference = self.torques, self.reference
         t0 = scene.time
-        for k in range(n_steps):
-            t = t0 + k * dt
-            if events and k in events:
-                events[k](scene)
-                rec.mark(t, getattr(events[k], "__name__", "event"))
-            if period == 1 or (k0 + k) % period == 0:
+        if period == 1 and not latency and not events:
+            # the common case written out: a reading, a controller call and a step at every step
+            for k in range(n_steps):
+                t = t0 + k * dt
                 reading = sense(t)
-                if latency:
-                    delay.append(reading)
-                    reading_used = delay[0]
-                else:
-                    reading_used = reading
-                torques = controller(t, reading_used)
-                reference = getattr(controller, "reference", None)
-                if reference is not None:
-                    reference = list(reference)
+                torques = controller(t, reading)
+                now = getattr(controller, "reference", None)
+                if now is None:
+                    reference = None
+                elif type(now) is not list or now != reference:
+                    reference = list(now)      # a copy only when it changes: the rows share it until then
                 q, qd = reading.q, reading.qd
-            else:
-                q, qd = read()
-            # the torques computed from this step's reading act during this step (see Scene)
-            applied = actuate(torques, qd)
-            append((t, q, qd, reference, applied, probe() if probe else ()))
-            step(dt)
+                # the torques computed from this step's reading act during this step (see Scene)
+                applied, probes = cycle(torques, qd, dt)
+                append((t, q, qd, reference, applied, probes))
+        else:
+            for k in range(n_steps):
+                t = t0 + k * dt
+                if events and k in events:
+                    events[k](scene)
+                    rec.mark(t, getattr(events[k], "__name__", "event"))
+                if (k0 + k) % period == 0:
+                    reading = sense(t)
+                    if latency:
+                        delay.append(reading)
+                        torques = controller(t, delay[0])
+                    else:
+                        torques = controller(t, reading)
+                    now = getattr(controller, "reference", None)
+                    if now is None:
+                        reference = None
+                    elif type(now) is not list or now != reference:
+                        reference = list(now)
+                    q, qd = reading.q, reading.qd
+                else:
+                    q, qd = read()
+                applied, probes = cycle(torques, qd, dt)
+                append((t, q, qd, reference, applied, probes))
         self.steps += n_steps
         self.torques, self.reference = torques, reference
-        return rec
 
 
 def run(scene, controller, seconds, dt=1e-3, control_period=1, latency=0, recorder=None, events=None):

@@ -99,6 +99,9 @@ class Scene:
         Half a pymunk step, s: how far ahead of the bodies positions are reported.
     dt : float or None
         The step length the runner announced (:meth:`set_step`); None before that.
+    decor : list of pymunk.Shape
+        Shapes that are only drawn: attached to bodies but kept out of the space, so that
+        Chipmunk does not index them at every step.
 
     Examples
     --------
@@ -134,6 +137,7 @@ class Scene:
         self.space.gravity = (0.0, 0.0)
         self.time = 0.0
         self.dt = None
+        self.decor = []
 
     @property
     def lead(self):
@@ -348,6 +352,40 @@ class Scene:
                 self.space.step(h)
         self.time += dt
 
+    def cycle(self, torques, qd, dt):
+        """Actuate, probe and step in one call: what the runner does at every step.
+
+        A scene may replace it by one function doing the three at once (Roger does: at 1 kHz
+        the calls themselves cost as much as the physics).
+
+        Parameters
+        ----------
+        torques : sequence of float
+            As for :meth:`actuate`.
+        qd : list of float
+            The latest rates, as for :meth:`actuate`.
+        dt : float
+            Step length in s.
+
+        Returns
+        -------
+        applied : list of float
+            The torques applied (:meth:`actuate`).
+        probes : tuple of float
+            :meth:`probe` taken before the step.
+
+        Examples
+        --------
+        >>> from sim.direct_drive import DirectDriveScene
+        >>> scene = DirectDriveScene(max_torque=0.5)
+        >>> scene.cycle([2.0], [0.0], 0.001), round(scene.time, 6)
+        (([0.5], ()), 0.001)
+        """
+        applied = self.actuate(torques, qd)
+        probes = self.probe()
+        self.step(dt)
+        return applied, probes
+
     # -- drawing ------------------------------------------------------------------------
     def draw_items(self):
         """List what a viewer draws, in metres.
@@ -356,7 +394,7 @@ class Scene:
         -------
         list of tuple
             ``("circle", (x, y), r, colour)`` and ``("line", (x0, y0), (x1, y1), width, colour)``
-            entries, one per circle or segment shape in the space.
+            entries, one per circle or segment shape in the space or in :attr:`decor`.
 
         Examples
         --------
@@ -365,7 +403,7 @@ class Scene:
         ['line']
         """
         items = []
-        for shape in self.space.shapes:
+        for shape in self.decor + list(self.space.shapes):      # the decor underneath
             body = shape.body
             if isinstance(shape, pymunk.Circle):
                 centre = body.local_to_world(shape.offset)

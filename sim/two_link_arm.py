@@ -17,7 +17,7 @@ __all__ = ["TwoLinkArmScene", "add_two_link_arm", "MIN_MOMENT"]
 MIN_MOMENT = 1e-6
 
 
-def add_two_link_arm(space, arm, shoulder, q, colour="steelblue", hand_radius=None):
+def add_two_link_arm(space, arm, shoulder, q, colour="steelblue", hand_radius=None, decor=None):
     """Add the two bodies and pivots of an arm to ``space``; return ``(link1, link2, hand_shape)``.
 
     Each link is a body whose origin is its joint and whose centre of gravity is the
@@ -37,6 +37,9 @@ def add_two_link_arm(space, arm, shoulder, q, colour="steelblue", hand_radius=No
         Drawing colour.
     hand_radius : float, optional
         Radius of a circle shape at the hand (for touch); none by default.
+    decor : list, optional
+        If given, the links' drawn segments go into this list instead of the space
+        (see :attr:`sim.scene.Scene.decor`).
 
     Returns
     -------
@@ -67,6 +70,9 @@ def add_two_link_arm(space, arm, shoulder, q, colour="steelblue", hand_radius=No
     for s in shapes:
         s.sensor = True                      # links are drawn but never collide
         s.colour = colour
+    if decor is not None:
+        decor.extend(shapes)
+        shapes = []
     hand = None
     if hand_radius:
         hand = pymunk.Circle(link2, hand_radius, (arm.l2, 0.0))

@@ -20,6 +20,7 @@ __all__ = [
     "STALL_TORQUE", "NO_LOAD_SPEED", "DOF_NAMES", "HOME", "REACH_ELBOW",
     "BACKGROUND", "BALL", "HAND",
     "pd_torque", "shoulder_position", "eye_position", "hand_positions", "motor_torque_limit", "motor_torque_limits",
+    "torque_limiter",
     "pinhole_interval", "eye_image", "ball_pixel_centre", "pixel_to_angle",
     "image_angle_error", "triangulate", "choose_arm", "reach_angles",
 ]
@@ -188,24 +189,45 @@ def motor_torque_limits(torques, speeds, stall_torque=STALL_TORQUE, no_load_spee
     [0.1, -2.7]
     """
     if stall_torque is STALL_TORQUE and no_load_speed is NO_LOAD_SPEED:
-        lines = _ROGER_LINES
-    else:
-        lines = [(stall, stall / free) for stall, free in zip(stall_torque, no_load_speed)]
-    out = []
-    append = out.append
-    # written for speed: the simulator clips six torques at every step
-    for tau, omega, (stall, slope) in zip(torques, speeds, lines):
-        limit = stall - slope * abs(omega) if tau * omega > 0.0 else stall   # along the motion: the line
-        if -limit <= tau <= limit:
-            append(tau)
-        elif limit <= 0.0:                      # beyond the no-load speed: no drive at all
-            append(0.0)
-        else:
-            append(limit if tau > 0.0 else -limit)
-    return out
+        return _ROGER_LIMITS(torques, speeds)
+    return torque_limiter(stall_torque, no_load_speed)(torques, speeds)
 
 
-_ROGER_LINES = [(stall, stall / free) for stall, free in zip(STALL_TORQUE, NO_LOAD_SPEED)]
+def torque_limiter(stall_torque=STALL_TORQUE, no_load_speed=NO_LOAD_SPEED):
+    """Return ``limits(torques, speeds)``: :func:`motor_torque_limits` for a fixed set of motors.
+
+    The simulator calls it at every step; binding the motors once makes each call cheaper.
+
+    Parameters
+    ----------
+    stall_torque, no_load_speed : sequence of float, optional
+        Each motor's line, N m and rad/s (Roger's six motors by default).
+
+    Returns
+    -------
+    callable
+        ``limits(torques, speeds) -> list of float``, N m.
+
+    Examples
+    --------
+    >>> torque_limiter((2.0,), (10.0,))([5.0], [5.0])
+    [1.0]
+    """
+    stall_torque = tuple(float(v) for v in stall_torque)
+    slopes = tuple(stall / free for stall, free in zip(stall_torque, no_load_speed))
+
+    def limits(torques, speeds):
+        out = []
+        append = out.append
+        for tau, omega, stall, slope in zip(torques, speeds, stall_torque, slopes):
+            limit = stall - slope * abs(omega) if tau * omega > 0.0 else stall   # along the motion: the line
+            # inside the line: as commanded; beyond the no-load speed: nothing; else the line's value
+            append(tau if -limit <= tau <= limit else 0.0 if limit <= 0.0 else limit if tau > 0.0 else -limit)
+        return out
+    return limits
+
+
+_ROGER_LIMITS = torque_limiter()
 
 
 def motor_torque_limit(tau, omega, stall_torque, no_load_speed):
