@@ -18,6 +18,26 @@ def test_proportional_step_matches_closed_loop_transfer_function(K, a):
     assert np.max(np.abs(rec.actual[:, 0] - expected)) <= 0.01 * 1.0
 
 
+@pytest.mark.parametrize("K, a", [(100.0, 10.0), (1.0, 2.0), (25.0, 3.0), (400.0, 10.0)])
+def test_torque_acts_in_the_step_it_is_computed_for(K, a):
+    """Against the analytic sampled-data loop: the rotor's exact zero-order-hold model, u_k = A (1 - theta_k).
+
+    With the torque a step late (pymunk's raw order) the error was 0.16-0.7 %; the bound is 0.05 %.
+    The continuous closed loop differs from this by the hold itself (about 0.24 % for K = 100, a = 10).
+    """
+    dt = 1e-3
+    model = DirectDriveArm.from_K_a(K, a, J=0.01)
+    rec = run(DirectDriveScene(inertia=model.J, damping=model.B), PD([model.A], [0.0], [1.0]), 3.0, dt=dt)
+    rotor = ct.ss([[0.0, 1.0], [0.0, -model.B / model.J]], [[0.0], [1.0 / model.J]], [[1.0, 0.0]], 0.0)
+    plant = ct.sample_system(rotor, dt, "zoh")
+    x = np.zeros(2)
+    expected = []
+    for _ in rec.time:
+        expected.append(x[0])
+        x = plant.A @ x + plant.B[:, 0] * (model.A * (1.0 - x[0]))
+    assert np.max(np.abs(rec.actual[:, 0] - np.array(expected))) <= 0.0005 * 1.0
+
+
 def _late_error(K, a, seconds, latency):
     model = DirectDriveArm.from_K_a(K, a, J=0.01)
     rec = run(DirectDriveScene(inertia=model.J, damping=model.B), PD([model.A], [0.0], [1.0]),
