@@ -3,7 +3,7 @@ import numpy as np
 import pymunk
 import pytest
 
-from course.cli import main
+from coursekit.cli import main
 from sim import run
 from sim.controllers import PD
 from sim.scene import REGISTRY, Scene
