@@ -38,7 +38,7 @@ def observer_loop(measured=r"\theta"):
     # observer (a computer box around model copy, output prediction and correction)
     ax.add_patch(mpatches.FancyBboxPatch(
         (2.7, -0.55), 7.6, 3.45, boxstyle="round,pad=0.05", fc=DIGITAL, ec="grey", lw=0.8, ls="--", alpha=0.6))
-    ax.text(2.85, 2.7, "observer (on the computer)", fontsize=9, color="grey", va="top")
+    ax.text(10.2, -0.45, "observer (on the computer)", fontsize=9, color="grey", ha="right", va="bottom")
     model = block(ax, 5.0, 1.2, "model\n$\\dot{\\hat x} = A\\hat x + Bu + L\\,(y - C\\hat x)$", w=3.6, h=0.95)
     r = junction(ax, 9.5, 2.0, signs=("", "-"))
     ax.text(9.5 + 0.3, 2.0 + 0.3, "+", fontsize=11)
@@ -52,7 +52,7 @@ def observer_loop(measured=r"\theta"):
     # controller: estimate -> gain -> torque, and the torque to the plant and the model
     ctrl = block(ax, 1.2, 2.5, "$-K$", w=1.0, h=0.7)
     arrow(ax, [(model[0], 1.2), (1.2, 1.2), (1.2, ctrl[2])], "$\\hat x$", where=0.0, offset=(0.0, 0.1))
-    takeoff(ax, 1.2, 4.3)
+    takeoff(ax, 2.2, 4.3)
     arrow(ax, [(1.2, ctrl[3]), (1.2, 4.3), (pl[0], 4.3)], "$u$", where=1.0, offset=(0.0, 0.1))
     arrow(ax, [(2.2, 4.3), (2.2, 3.3), (4.0, 3.3), (4.0, model[3])], None)
     ax.text(4.1, 3.05, "$u$ to the model", fontsize=9)
