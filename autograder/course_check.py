@@ -7,6 +7,8 @@ For one lab it verifies that
 * the released notebook runs top to bottom without an error and scores zero;
 * every mutant (``autograder/mutants/<lab>/*.py``, appended as a last code cell to the solution)
   loses points, and names the checks that caught it;
+* every correct alternative (``autograder/alternatives/<lab>/*.py``, same file format with
+  ``ALTERNATIVE = "name"`` instead of ``MUTATES``) still scores full marks;
 * ``labs/<lab>/`` is byte-identical to what ``course release`` generates now.
 """
 from __future__ import annotations
@@ -19,14 +21,46 @@ import warnings
 from pathlib import Path
 
 from autograder import framework, runner
-from autograder.synth import Mutant, read_mutant  # noqa: F401  (public here since before synth held them)
+from autograder.synth import Alternative, Mutant, read_alternative, read_mutant  # noqa: F401  (public here too)
 from course import nbcells
 from course.layout import CourseLayout
 
-__all__ = ["Mutant", "read_mutant", "check_lab", "format_report"]
+__all__ = ["Mutant", "read_mutant", "Alternative", "read_alternative", "check_lab", "format_report"]
 
 
 _test_cell_functions = nbcells.graded_cells  # the old private name, kept for callers outside this module
+
+
+def _check_alternatives(root, lab, module, sol_nb, sol_path, ns, score, total, violations, cell_timeout,
+                        student_id="course-check"):
+    """Append each alternative to the executed solution, grade with every check; it must lose nothing."""
+    entries = []
+    for path in CourseLayout(root).alternative_files(lab):
+        try:
+            alt = read_alternative(path)
+        except (ValueError, SyntaxError) as exc:
+            violations.append(f"alternative {path.name}: {exc}")
+            continue
+        snapshot = dict(ns)
+        try:
+            with _environment(root, lab, sol_path.parent):
+                a_errors = runner.execute_cells([(len(sol_nb.cells), alt.source)], ns, cell_timeout=cell_timeout)
+                results = framework.run_checks(module, runner.NamespaceStudent(ns), lab=lab, student_id=student_id)
+        finally:
+            ns.clear()
+            ns.update(snapshot)
+        a_score = sum(r["points"] for r in results)
+        lost = [r for r in results if not r["passed"]]
+        entries.append({"name": alt.name, "replaces": list(alt.replaces), "summary": alt.summary, "score": a_score,
+                        "failed": [r["name"] for r in lost], "cell_errors": a_errors})
+        if a_errors:
+            violations.append(f"alternative {alt.name}: its cell raised {a_errors[0]['error']}")
+        for r in lost:
+            violations.append(f"alternative {alt.name} ({alt.summary}) is correct but fails {r['name']} "
+                              f"({r['status']}): {r['message']}")
+        if not lost and a_score < score:
+            violations.append(f"alternative {alt.name} scores {a_score:g}/{total:g}, less than the solution")
+    return entries
 
 
 @contextlib.contextmanager
@@ -78,8 +112,8 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
     Returns
     -------
     dict
-        ``lab, ok, violations (list of str), warnings, solution, released, mutants, tracebacks, seconds``;
-        ``tracebacks`` holds ``{where, check, traceback}`` of every check that crashed.
+        ``lab, ok, violations (list of str), warnings, solution, released, mutants, alternatives, tracebacks,
+        seconds``; ``tracebacks`` holds ``{where, check, traceback}`` of every check that crashed.
     """
     t0 = time.perf_counter()
     root = Path(root).resolve()
@@ -166,6 +200,9 @@ def check_lab(lab, root, *, compare_release=True, cell_timeout=300):
         _keep_tracebacks(report, f"mutant {mutant.name}", results)
         if crashed:
             violations.append(f"mutant {mutant.name}: check(s) {', '.join(crashed)} crashed instead of failing with a message")
+    # --- correct alternatives keep full marks
+    report["alternatives"] = _check_alternatives(root, lab, module, sol_nb, sol_path, ns, score, total, violations,
+                                                 cell_timeout)
     # --- the released notebook runs and scores zero
     lab_dir = layout.labs / lab
     released_path = layout.released_notebook(lab)
@@ -223,6 +260,9 @@ def format_report(report):
     for m in report.get("mutants", []):
         caught = ", ".join(m["caught_by"]) or "nothing"
         lines.append(f"  mutant {m['name']} [{m['mutates']}] -> {m['score']:g}; caught by {caught}")
+    for a in report.get("alternatives", []):
+        verdict = "full marks" if not a["failed"] else "LOSES " + ", ".join(a["failed"])
+        lines.append(f"  alternative {a['name']} [{', '.join(a['replaces'])}] -> {a['score']:g}; {verdict}")
     for w in report.get("warnings", []):
         lines.append(f"  warning: {w}")
     for v in report.get("violations", []):

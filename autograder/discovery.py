@@ -8,10 +8,11 @@ what was expected and what was found, instead of grading nothing (or a student c
 from __future__ import annotations
 
 import os
-import re
 from pathlib import Path
 
-__all__ = ["SubmissionLayoutError", "known_labs", "natural_key", "find_submissions", "notebook_warning"]
+from course.layout import CourseLayout
+
+__all__ = ["SubmissionLayoutError", "known_labs", "find_submissions", "notebook_warning"]
 
 EXPECTED = ("expected nbgrader's layout <student>/{lab}/{lab}.ipynb (the submitted/ folder) "
             "or a flat folder of <student>.ipynb")
@@ -19,17 +20,6 @@ EXPECTED = ("expected nbgrader's layout <student>/{lab}/{lab}.ipynb (the submitt
 
 class SubmissionLayoutError(ValueError):
     """The submissions folder holds no submission of the lab, or is laid out wrongly."""
-
-
-def natural_key(name):
-    """Sort key that puts ``lab10`` after ``lab9``.
-
-    Examples
-    --------
-    >>> sorted(["lab10", "lab9", "lab1"], key=natural_key)
-    ['lab1', 'lab9', 'lab10']
-    """
-    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", name)]
 
 
 def known_labs(root):
@@ -48,11 +38,7 @@ def known_labs(root):
     >>> known_labs("/nonexistent")
     []
     """
-    folder = Path(root) / "autograder" / "checks"
-    if not folder.is_dir():
-        return []
-    return sorted((p.stem for p in folder.glob("*.py") if not p.stem.startswith("_") and p.stem != "conftest"),
-                  key=natural_key)
+    return CourseLayout(root).check_lab_names()
 
 
 def _describe(folder, lab, labs):

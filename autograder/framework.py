@@ -27,8 +27,10 @@ from autograder.results import CheckResult
 __all__ = [
     "check", "CheckSpec", "checks_of", "Student",
     "StudentError", "MissingFunction", "NotYetDone", "StudentException", "CallTimeout", "WrongType",
+    "ForbiddenCall", "ChangedInput",
     "CheckFailed", "expect_close", "expect_equal", "expect_true", "expect_siso_tf", "evaluate_tf", "fail",
-    "format_value", "format_inputs", "note_call", "check_rng", "run_check", "run_checks", "hidden_context",
+    "format_value", "format_inputs", "note_call", "rule_broken", "check_rng", "run_check", "run_checks",
+    "hidden_context",
 ]
 
 
@@ -196,14 +198,56 @@ class WrongType(StudentError):
     kind = "wrong type"
 
 
+class ForbiddenCall(StudentError):
+    """The function called something its lab does not allow (see :mod:`autograder.rules`)."""
+
+    kind = "forbidden"
+
+
+class ChangedInput(StudentError):
+    """The function changed one of its arguments in place."""
+
+    kind = "changed its input"
+
+
 class CheckFailed(AssertionError):
     """A comparison failed; the message teaches what went wrong."""
 
 
 # Set while a hidden check runs, so messages omit expected values without every check saying so.
 _HIDDEN = contextvars.ContextVar("autograder_hidden_check", default=False)
+# Graded functions that broke their lab's rule during the running run_checks: {function: message}.
+_VIOLATIONS = contextvars.ContextVar("autograder_rule_violations", default=None)
+# The functions the running check grades (None outside a check).
+_CHECK_FUNCTIONS = contextvars.ContextVar("autograder_check_functions", default=None)
 # The student function called last inside the running check, so messages can name it.
 _LAST_CALL = contextvars.ContextVar("autograder_last_call", default=None)
+
+
+def rule_broken(function, message):
+    """Record that graded function ``function`` broke its lab's rule (see :mod:`autograder.rules`).
+
+    The function then scores 0 on all of its checks (:func:`run_checks`). Raised at once as
+    :class:`ForbiddenCall` when the running check grades that function; a check of another
+    function that merely uses it goes on with the value it returned.
+
+    Parameters
+    ----------
+    function : str
+    message : str
+        Names the rule and the call.
+
+    Raises
+    ------
+    ForbiddenCall
+        When the running check exercises ``function`` (or no check is running).
+    """
+    violations = _VIOLATIONS.get()
+    if violations is not None:
+        violations.setdefault(function, message)
+    graded = _CHECK_FUNCTIONS.get()
+    if graded is None or function in graded:
+        raise ForbiddenCall(function, message)
 
 
 def note_call(name):
@@ -626,12 +670,30 @@ def evaluate_tf(sys, s):
     >>> import control
     >>> complex(evaluate_tf(control.tf([2], [1, 1]), 1j))
     (1-1j)
+    >>> float(evaluate_tf(control.tf([1, 0], [1, 2, 0]), 0.0))   # s/(s(s + 2)): the common s cancels
+    0.5
     """
     num = sys.num_list[0][0] if hasattr(sys, "num_list") else sys.num[0][0]
     den = sys.den_list[0][0] if hasattr(sys, "den_list") else sys.den[0][0]
-    num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    num = np.trim_zeros(np.atleast_1d(np.asarray(num, dtype=float)), "f")
+    den = np.trim_zeros(np.atleast_1d(np.asarray(den, dtype=float)), "f")
+    # G/(1 + G H) built with python-control keeps the common factors a student is told not to cancel;
+    # with an integrator that factor is s^k, and num/den taken literally reads 0/0 at s = 0. Cancel the
+    # exactly-zero trailing coefficients both share (relative 1e-13): the function is unchanged elsewhere.
+    k = min(_trailing_zeros(num), _trailing_zeros(den)) if num.size and den.size else 0
+    if k:
+        num, den = num[:-k], den[:-k]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         return np.polyval(num, s) / np.polyval(den, s)
+
+
+def _trailing_zeros(c):
+    """How many lowest-order coefficients of ``c`` are zero relative to its largest (a factor s^k)."""
+    scale = np.max(np.abs(c)) if c.size else 0.0
+    k = 0
+    while k < c.size - 1 and abs(c[c.size - 1 - k]) <= 1e-13 * scale:
+        k += 1
+    return k
 
 
 #: How much of a crashed check's traceback is kept (its end: where it crashed).
@@ -684,6 +746,7 @@ def run_check(fn, student, *, lab, student_id):
     token = _HIDDEN.set(spec.hidden)
     call_token = _LAST_CALL.set(None)
     crash = None
+    functions_token = _CHECK_FUNCTIONS.set(spec.functions)
     limit = getattr(student, "set_call_timeout", None)
     if limit is not None:
         limit(spec.timeout)
@@ -694,6 +757,8 @@ def run_check(fn, student, *, lab, student_id):
         passed, status, message = False, "failed", str(exc)
     except StudentError as exc:
         passed, status, message = False, exc.kind, _student_error_message(exc)
+        if isinstance(exc, ForbiddenCall) and _VIOLATIONS.get() is not None:
+            _VIOLATIONS.get().setdefault(exc.function, exc.detail)
     except Exception as exc:  # a bug in the check itself must not look like the student's fault
         passed, status = False, "check error"
         message = (f"The check itself failed ({type(exc).__name__}); this is not your fault, "
@@ -702,6 +767,7 @@ def run_check(fn, student, *, lab, student_id):
     finally:
         _HIDDEN.reset(token)
         _LAST_CALL.reset(call_token)
+        _CHECK_FUNCTIONS.reset(functions_token)
     return CheckResult.of(spec, passed=passed, status=status, message=message,
                           seconds=time.perf_counter() - t0, traceback=crash)
 
@@ -715,6 +781,10 @@ def _student_error_message(exc):
         return f"{exc.function} did not return in time: {exc.detail}"
     if isinstance(exc, WrongType):
         return f"{exc.function} returned a value the grader cannot use: {exc.detail}"
+    if isinstance(exc, ForbiddenCall):
+        return exc.detail
+    if isinstance(exc, ChangedInput):
+        return f"{exc.function} {exc.detail}"
     return f"{exc.function} raised an error: {exc.detail}"
 
 
@@ -741,9 +811,33 @@ def run_checks(module, student, *, lab, student_id, hidden=None, function=None, 
         One record per check (see :func:`run_check`).
     """
     results = []
-    for fn in checks_of(module, hidden=hidden, function=function):
-        rec = run_check(fn, student, lab=lab, student_id=student_id)
-        results.append(rec)
-        if on_result is not None:
-            on_result(rec)
+    violations = {}
+    token = _VIOLATIONS.set(violations)
+    try:
+        for fn in checks_of(module, hidden=hidden, function=function):
+            rec = run_check(fn, student, lab=lab, student_id=student_id)
+            results.append(rec)
+            if on_result is not None:
+                on_result(rec)
+    finally:
+        _VIOLATIONS.reset(token)
+    # A function that broke its lab's rule in any check loses all of its checks, not only the ones
+    # whose inputs happened to reach the forbidden call.
+    for rec in results:
+        broken = [violations[f] for f in rec["functions"] if f in violations]
+        if broken and rec["status"] != "forbidden":
+            rec.update(points=0.0, passed=False, status="forbidden", message=broken[0])
+    _note_cell_errors(results, getattr(student, "cell_errors", None) or ())
     return results
+
+
+def _note_cell_errors(results, cell_errors):
+    """Add to each check of a function the errors it raised in the student's own notebook cells."""
+    for rec in results:
+        notes = [e for e in cell_errors for f in rec["functions"] if e.get("function") == f]
+        if notes:
+            first = notes[0]
+            more = f" (and {len(notes) - 1} more)" if len(notes) > 1 else ""
+            note = (f"In your notebook, cell {first.get('cell')} raised an error inside {first['function']}: "
+                    f"{first.get('error')}{more}.")
+            rec["message"] = f"{rec['message']} {note}".strip()

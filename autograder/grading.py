@@ -17,7 +17,9 @@ from pathlib import Path
 
 from autograder import framework, plain, resume, runner
 from autograder.results import CheckResult, SubmissionResult
+from autograder.rules import LabRules
 from autograder.sandbox import ChildDied, Limits, Sandbox
+from autograder.submission_files import RefusedFile
 from course.layout import CourseLayout
 
 __all__ = ["Grader", "RemoteStudent", "grade_unit", "grade_task", "failure_record", "not_run_checks"]
@@ -38,6 +40,7 @@ class RemoteStudent:
         self.notes = []            # crashes and restarts, for the result message
         self.features = {}
         self.timeout = limits.call_timeout
+        self.rules = LabRules()     # what graded functions may not call (set by the Grader)
 
     # --- lifecycle
     def start(self):
@@ -48,7 +51,8 @@ class RemoteStudent:
                 return self
             session = self.sandbox.spawn(self.slot, self.limits)
             try:
-                ready = session.start(self.notebook_bytes, self.student_id, self.skip)
+                ready = session.start(self.notebook_bytes, self.student_id, self.skip,
+                                      forbid=self.rules.all_patterns())
             except ChildDied as exc:
                 cell = session.current_cell
                 if cell is not None and self.restarts < self.limits.restarts:
@@ -94,7 +98,8 @@ class RemoteStudent:
             raise RuntimeError(f"check inputs are not plain data: {exc}") from None
         timeout = max(0.05, min(self.timeout, self.deadline - time.monotonic()))
         try:
-            status, value = self.session.call(name, args_tree, kwargs_tree, timeout)
+            status, value = self.session.call(name, args_tree, kwargs_tree, timeout,
+                                              forbid=self.rules.patterns_for(name))
         except ChildDied as exc:
             self.notes.append(exc.reason)
             if exc.timed_out:
@@ -146,6 +151,8 @@ class Grader:
 
         # what grades this lab, stamped on every result so that resume (and the batch) can tell
         self.checks_version = gradebook.lab_checks_version(self.root, lab, self.module)
+        self.rules = LabRules.of(self.module)
+        self.rules.validate()  # a wrong declaration stops grading here, before any submission
         import scipy.optimize  # noqa: F401  (used by expect_close(sort="complex"); import while the zygote starts)
         self._slots = queue.Queue()
         for i in range(self.jobs):
@@ -194,11 +201,16 @@ class Grader:
         if notebook_bytes is None:
             return self._record(student_id, notebook_name, self._not_run("no notebook was submitted"), [], t0, {},
                                 notebook_error="no notebook was submitted")
+        if isinstance(notebook_bytes, RefusedFile):  # a link or special file in the submissions folder
+            why = str(notebook_bytes)
+            return self._record(student_id, notebook_name, self._not_run(f"not graded: {why}"), [], t0, {},
+                                notebook_error=why)
         if len(notebook_bytes) > lim.max_notebook_mb * (1 << 20):
             why = f"the notebook is larger than {lim.max_notebook_mb:g} MB"
             return self._record(student_id, notebook_name, self._not_run(why), [], t0, {}, notebook_error=why)
         student = RemoteStudent(self.sandbox, slot, lim, notebook_bytes, student_id,
                                 time.monotonic() + lim.submission_timeout)
+        student.rules = self.rules
         try:
             student.start()
             if student.notebook_error:

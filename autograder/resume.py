@@ -143,15 +143,13 @@ def read_timestamp(notebook_path):
     """
     if notebook_path is None:
         return None
-    stamp = Path(notebook_path).parent / "timestamp.txt"
-    try:
-        if stamp.is_symlink() or not stamp.is_file():
-            return None
-        with open(stamp, "rb") as fh:
-            text = fh.read(200).decode("utf-8", "replace").strip()
-    except OSError:
+    from autograder.submission_files import RefusedFile, read_submission_file
+
+    try:  # the student's own regular file only: a link or a FIFO is ignored, never followed
+        text = read_submission_file(Path(notebook_path).parent, "timestamp.txt", limit=200)[:200]
+    except (RefusedFile, OSError):
         return None
-    return text or None
+    return text.decode("utf-8", "replace").strip() or None
 
 
 def regrade_reason(previous, *, sha256, timestamp, version, forced=False):

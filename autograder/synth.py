@@ -20,7 +20,7 @@ import nbformat
 from course import nbcells
 from course.layout import CourseLayout
 
-__all__ = ["Mutant", "read_mutant", "read_mutants", "load_lab", "solution_cells", "fill", "append",
+__all__ = ["Alternative", "read_alternative", "Mutant", "read_mutant", "read_mutants", "load_lab", "solution_cells", "fill", "append",
            "insert_after_definition", "to_bytes", "standard_variants", "sample_class", "write_sample_class"]
 
 
@@ -80,22 +80,95 @@ def read_mutant(path):
     >>> m = read_mutant(path); m.name, m.mutates, m.summary
     ('sign', 'gain', 'Mutant: wrong sign.')
     """
+    summary, names, source = _read_replacement(path, "MUTATES", "mutant")
+    return Mutant(path, summary, names[0], source)
+
+
+class Alternative:
+    """A correct version of graded functions (one file in ``autograder/alternatives/<lab>/``).
+
+    A student may solve a task another way than the reference solution (another library, a closed
+    form instead of a search, another return container the lab text allows); such a version must
+    score full marks, and ``course check`` proves it does.
+
+    Parameters
+    ----------
+    path : str or Path
+    summary : str
+        First line of its docstring: what the student did differently.
+    replaces : sequence of str
+        Names of the functions it redefines.
+    source : str
+
+    Examples
+    --------
+    >>> Alternative("a/closed_form.py", "Closed form.", ["gain"], "def gain(): return 1").replaces
+    ('gain',)
+    """
+
+    def __init__(self, path, summary, replaces, source):
+        self.path, self.summary, self.replaces, self.source = Path(path), summary, tuple(replaces), source
+
+    @property
+    def name(self):
+        """The file's stem."""
+        return self.path.stem
+
+
+def read_alternative(path):
+    """Read an alternative: a module docstring, ``ALTERNATIVE = "name"`` (or a tuple of names), the definitions.
+
+    Parameters
+    ----------
+    path : str or Path
+        A file ``autograder/alternatives/<lab>/<name>.py``.
+
+    Returns
+    -------
+    Alternative
+
+    Raises
+    ------
+    ValueError
+        When the docstring or ``ALTERNATIVE`` is missing, or a named function is not defined.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> p = Path(tempfile.mkdtemp()) / "closed_form.py"
+    >>> _ = p.write_text('"Closed form instead of a search."\\nALTERNATIVE = "f"\\ndef f():\\n    return 1\\n')
+    >>> read_alternative(p).replaces
+    ('f',)
+    """
+    summary, names, source = _read_replacement(path, "ALTERNATIVE", "alternative")
+    return Alternative(path, summary, names, source)
+
+
+def _read_replacement(path, marker, kind):
+    """``(summary line, function names, source)`` of a mutant (``MUTATES``) or alternative (``ALTERNATIVE``) file."""
     path = Path(path)
     source = path.read_text(encoding="utf-8")
     tree = ast.parse(source, filename=str(path))
     summary = ast.get_docstring(tree)
     if not summary:
-        raise ValueError(f"{path.name}: a mutant starts with a docstring saying what the student got wrong")
-    mutates = None
+        what = "got wrong" if kind == "mutant" else "did differently"
+        raise ValueError(f"{path.name}: a{'n' if kind[0] in 'aeiou' else ''} {kind} starts with a docstring "
+                         f"saying what the student {what}")
+    names = None
     for node in tree.body:
-        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == "MUTATES" for t in node.targets):
+        if isinstance(node, ast.Assign) and any(isinstance(t, ast.Name) and t.id == marker for t in node.targets):
             if isinstance(node.value, ast.Constant) and isinstance(node.value.value, str):
-                mutates = node.value.value
-    if not mutates:
-        raise ValueError(f'{path.name}: MUTATES = "function_name" is missing')
-    if not any(isinstance(n, ast.FunctionDef) and n.name == mutates for n in tree.body):
-        raise ValueError(f"{path.name}: defines no function {mutates!r}")
-    return Mutant(path, summary.splitlines()[0], mutates, source)
+                names = (node.value.value,)
+            elif isinstance(node.value, (ast.Tuple, ast.List)) and node.value.elts and all(
+                    isinstance(e, ast.Constant) and isinstance(e.value, str) for e in node.value.elts):
+                names = tuple(e.value for e in node.value.elts)
+    if not names:
+        raise ValueError(f'{path.name}: {marker} = "function_name" is missing')
+    defined = {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+    for name in names:
+        if name not in defined:
+            raise ValueError(f"{path.name}: defines no function {name!r}")
+    return summary.splitlines()[0], names, source
 
 
 def read_mutants(root, lab):

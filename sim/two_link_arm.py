@@ -8,6 +8,7 @@ import pymunk
 
 from course.models.two_link_arm import TwoLinkArm
 
+from .controllers import PD
 from .scene import Scene
 
 __all__ = ["TwoLinkArmScene", "add_two_link_arm", "MIN_MOMENT"]
@@ -16,7 +17,7 @@ __all__ = ["TwoLinkArmScene", "add_two_link_arm", "MIN_MOMENT"]
 MIN_MOMENT = 1e-6
 
 
-def add_two_link_arm(space, arm, shoulder, q, colour="steelblue", hand_radius=None):
+def add_two_link_arm(space, arm, shoulder, q, colour="steelblue", hand_radius=None, decor=None):
     """Add the two bodies and pivots of an arm to ``space``; return ``(link1, link2, hand_shape)``.
 
     Each link is a body whose origin is its joint and whose centre of gravity is the
@@ -36,6 +37,9 @@ def add_two_link_arm(space, arm, shoulder, q, colour="steelblue", hand_radius=No
         Drawing colour.
     hand_radius : float, optional
         Radius of a circle shape at the hand (for touch); none by default.
+    decor : list, optional
+        If given, the links' drawn segments go into this list instead of the space
+        (see :attr:`sim.scene.Scene.decor`).
 
     Returns
     -------
@@ -66,6 +70,9 @@ def add_two_link_arm(space, arm, shoulder, q, colour="steelblue", hand_radius=No
     for s in shapes:
         s.sensor = True                      # links are drawn but never collide
         s.colour = colour
+    if decor is not None:
+        decor.extend(shapes)
+        shapes = []
     hand = None
     if hand_radius:
         hand = pymunk.Circle(link2, hand_radius, (arm.l2, 0.0))
@@ -114,10 +121,25 @@ class TwoLinkArmScene(Scene):
         self.max_torque = tuple(max_torque)
         self.link1, self.link2, _ = add_two_link_arm(self.space, self.model, (0.0, 0.0), q0)
 
+    def default_controller(self):
+        """Return a PD law that swings the arm to (1.0, -1.2) rad, errors wrapped.
+
+        Returns
+        -------
+        sim.controllers.PD
+
+        Examples
+        --------
+        >>> TwoLinkArmScene().default_controller().reference
+        [1.0, -1.2]
+        """
+        return PD([4.0, 2.0], [0.8, 0.3], [1.0, -1.2], wrap=True)
+
     def read(self):
         a1, a2 = self.link1.angle, self.link2.angle
         w1, w2 = self.link1.angular_velocity, self.link2.angular_velocity
-        return [a1, a2 - a1], [w1, w2 - w1]
+        lead = self.lead
+        return [a1 + lead * w1, a2 - a1 + lead * (w2 - w1)], [w1, w2 - w1]
 
     def actuate(self, torques, qd=None):
         m1, m2 = self.max_torque
