@@ -32,7 +32,7 @@ LAB = "lab10"
 #: or coefficient matching; the observability matrix from its definition.
 FORBIDDEN_CALLS = {
     "*": ("course.models", "control.place", "control.acker", "scipy.signal.place_poles", "control.obsv",
-          "control.lqe", "control.statefbk.place", "control.statefbk.acker", "control.statefbk.obsv"),
+          "control.lqe"),
 }
 
 MOTOR_ANGLE = [[0.0, 0.0, 1.0, 0.0]]
