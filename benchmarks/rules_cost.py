@@ -53,7 +53,7 @@ def main(argv=None):
         for i in range(args.repeat):
             for mode in ("with", "without") if i % 2 == 0 else ("without", "with"):
                 with rules_off() if mode == "without" else contextlib.nullcontext():
-                    got, seconds, _ = run_course_grade(ROOT, lab, nb_name, subs, Path(tmp), args.jobs, None,
+                    got, seconds, *_ = run_course_grade(ROOT, lab, nb_name, subs, Path(tmp), args.jobs, None,
                                                        f"{mode}-{i}")
                 times[mode].append(seconds)
                 scores.setdefault(mode, got)
