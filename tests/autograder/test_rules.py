@@ -416,3 +416,106 @@ def test_the_student_bundle_carries_what_check_imports():
             for module in wanted:
                 assert module in shipped or module == "checks", f"{name}.py imports autograder.{module}"
     assert "rules" in shipped
+
+
+# --------------------------------------------------------------------------------------------
+# the guards: the forbidden code reports itself; the tracer only once a copy could bypass them
+# --------------------------------------------------------------------------------------------
+
+def test_guarded_code_behaves_as_before_and_reports_each_start_and_resume():
+    from autograder import rules
+
+    calls = []
+
+    def guard():
+        calls.append(__import__("sys")._getframe(1).f_code.co_name)
+
+    def gen(n):
+        try:
+            for i in range(n):
+                yield i
+            yield from [10, 11]
+        except ValueError:
+            yield -1
+
+    def plain(x, *, y=2):
+        def inner():
+            return x
+        try:
+            return [v * y for v in range(x)] + [inner()]
+        except TypeError:
+            return None
+
+    expected = (list(gen(3)), plain(3), plain("a"))
+    for fn in (gen, plain):
+        fn.__code__ = rules._guarded(fn.__code__, guard)
+    assert (list(gen(3)), plain(3), plain("a")) == expected
+    assert calls.count("gen") == 6 and calls.count("plain") == 2  # start, each resume; each call
+    g = gen(2)
+    next(g)
+    del calls[:]
+    assert g.throw(ValueError) == -1 and calls == ["gen"]  # a throw resumes at the handler: reported too
+
+
+GUARDED_RUN = r"""
+import sys, textwrap, threading
+from autograder import rules, runner
+
+ns = runner.fresh_namespace()
+exec(compile(textwrap.dedent('''
+    import importlib, importlib.util, sys, threading
+    import course.models.closed_loop as m
+    import control
+    from course.models.direct_drive import DirectDriveArm
+    def probe(x):
+        return sys.gettrace() is None
+    def alias(x):
+        return str(getattr(m, "clo" + "sed_loop")((x, [1.0, 1.0])))
+    def by_importlib(x):
+        return list(importlib.import_module("course.models." + "closed_loop").closed_loop_poles((x, [1.0, 1.0])))
+    def a_property(x):
+        return DirectDriveArm.__dict__["K"].fget(DirectDriveArm(1.0, 2.0, 3.0))
+    def a_method(x):
+        return control.tf([1.0], [1.0, 1.0]).feedback(1).dcgain()
+    def in_a_thread(x):
+        out = []
+        t = threading.Thread(target=lambda: out.append(list(m.closed_loop_poles((x, [1.0, 1.0])))))
+        t.start(); t.join()
+        return out[0]
+    def fresh_copy(x):
+        spec = importlib.util.spec_from_file_location("my_copy", m.__file__)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        sys.modules["my_copy"] = mod
+        return list(mod.closed_loop_poles((x, [1.0, 1.0])))
+    def later_copy(x):
+        return list(sys.modules["my_copy"].closed_loop((x, [1.0, 1.0])).poles())
+'''), "<cell 1>", "exec"), ns)
+w = rules.Watcher(("course.models", "control.TransferFunction.feedback"))
+def call(name):
+    status, value = runner.call_function(ns, name, [[1.0]], {}, 20, watcher=w, forbid=w._resolved.patterns)
+    return status, (value["message"] if status == "forbidden" else value)
+assert call("probe") == ("ok", True), call("probe")  # no tracer in the common case
+for name in ("alias", "by_importlib", "a_property", "a_method", "in_a_thread"):
+    status, message = call(name)
+    assert status == "forbidden" and message.startswith(name + " called "), (name, status, message)
+assert not rules._UNGUARDED[0]
+status, message = call("fresh_copy")  # caught by the tracer the audit hook switched on mid-call
+assert status == "forbidden" and "fresh_copy called course.models.closed_loop.closed_loop_poles" in message, message
+assert rules._UNGUARDED[0] and call("probe") == ("ok", False)  # and every later call is traced
+status, message = call("later_copy")
+assert status == "forbidden" and "later_copy called course.models.closed_loop.closed_loop" in message, message
+print("OK")
+"""
+
+
+def test_the_guards_alone_catch_the_routes_and_a_fresh_copy_switches_the_tracer_on():
+    """In a fresh interpreter (a fresh copy switches the tracer on for good): the guards catch
+    aliases, importlib, properties, methods and threads with no tracer; a copy loaded from the
+    forbidden file during the call is caught by the tracer the audit hook switches on."""
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", GUARDED_RUN], capture_output=True, text=True, timeout=300,
+                         cwd=ROOT, env=dict(os.environ, MPLBACKEND="Agg"))
+    assert out.returncode == 0 and out.stdout.strip().endswith("OK"), out.stderr[-3000:]
