@@ -574,7 +574,7 @@ def _install_hooks():
 
 
 def _module_functions(resolved):
-    """The functions defined in the forbidden modules and the forbidden functions themselves.
+    """The functions defined in the forbidden modules, and the forbidden functions themselves.
 
     Found by walking each module's namespace (functions, the classes defined there, closures and
     wrapped functions); every function holds its module's namespace, so when that namespace has
@@ -585,8 +585,7 @@ def _module_functions(resolved):
         for name, module in list(sys.modules.items()):
             if (name == pattern or name.startswith(pattern + ".")) and isinstance(module, types.ModuleType):
                 dicts[id(vars(module))] = vars(module)
-    for fn in resolved.functions:
-        dicts[id(fn.__globals__)] = fn.__globals__
+    # a function named alone: a copy of it elsewhere would still hold its code (_held_elsewhere)
     found = {id(f): f for f in resolved.functions}
     seen = set()
 
@@ -619,7 +618,7 @@ def _module_functions(resolved):
             except Exception:
                 pass
 
-    missed = []
+    missed, ns = [], None
     for ns in dicts.values():
         for value in list(ns.values()):
             visit(value, ns)
