@@ -9,13 +9,19 @@ Each check module declares, near its top, the library calls its graded functions
 
 A name is a module (everything defined in it and below it), a function, a method or a class (all
 its methods). While a graded function runs (one ``student.call``, inside the sandbox), a
-:class:`Watcher` follows every Python function that starts, in the calling thread and in threads
-it starts, with ``sys.settrace``; it recognises the forbidden functions by their code objects and
-source files, resolved before the student's code runs, so aliases, ``getattr``, ``importlib``,
-re-exports, wrappers and reloaded copies are all caught. A permanent audit hook sees what could
-switch the watch off or move the work elsewhere while the function runs (``sys.settrace``,
-``sys.setprofile``, a thread started without the watch, a new process, ``gc`` object walks) and
-reports that as a broken rule too. Calls made outside graded functions are never watched.
+:class:`Watcher` notes every forbidden function that starts, in the calling thread and in threads
+it starts. The forbidden code reports itself: before the student's code runs, the code object of
+each forbidden function is replaced by a checked copy that calls a guard whenever its frame starts
+or resumes, so aliases, ``getattr``, ``importlib``, re-exports, wrappers, methods and properties
+all reach the guard, and calls that reach no forbidden code cost nothing. A copy the guards have
+not seen (a reload, a module loaded again from a forbidden file, code compiled, unmarshalled or
+rebuilt under a forbidden file name, a code object the guards could not rewrite or that something
+else still holds) is noticed by a permanent audit hook and switches on, for the rest of the
+process, ``sys.settrace`` on graded calls, which recognises forbidden code by its code object and
+source file as the guards' names do. The audit hook also sees what could switch the watch off or
+move the work elsewhere while the function runs (``sys.settrace``, ``sys.setprofile``, a thread
+started without the watch, a new process, ``gc`` object walks) and reports that as a broken rule
+too. Calls made outside graded functions are never watched.
 """
 from __future__ import annotations
 
