@@ -16,9 +16,10 @@ import pytest
 
 from autograder import framework, runner
 from autograder.rules import LabRules, Watcher
+from course.layout import CourseLayout
 
 ROOT = runner.course_root()
-LABS = [f"lab{i}" for i in range(1, 8)]
+LABS = CourseLayout(ROOT).lab_names()  # every lab, new ones included: nothing listed by hand
 
 
 def _ns(source):
