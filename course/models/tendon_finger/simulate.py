@@ -1,0 +1,202 @@
+"""Time and frequency responses of the controlled finger.
+
+:func:`simulate` (scipy ``solve_ivp``, sample-and-hold control with a delay), :func:`frequency_response`
+(the linearised loop) and :func:`sine_gain` (measured from a simulation).
+"""
+from __future__ import annotations
+
+import dataclasses
+import types
+
+import numpy as np
+import scipy.integrate
+
+from course.models.tendon_finger.control import FingerController, force_gains_for_bandwidth  # noqa: F401 (examples)
+from course.models.tendon_finger.plant import CONTROL_DELAY, default_finger  # noqa: F401 (examples)
+from course.models.tendon_finger.two_time_scale import closed_loop_matrix
+
+__all__ = [
+    "simulate",
+    "frequency_response",
+    "sine_gain",
+]
+
+
+def _rhs(finger, tau, link_locked):
+    m, n = finger.m, finger.n
+
+    def f(t, x):
+        theta, q, theta_dot, q_dot = x[:m], x[m:m + n], x[m + n:2 * m + n], x[2 * m + n:]
+        thdd, qdd = finger.accelerations(theta, q, theta_dot, q_dot, tau)
+        if link_locked:
+            qdd = np.zeros(n)
+            q_dot = np.zeros(n)
+        return np.concatenate([theta_dot, q_dot, thdd, qdd])
+    return f
+
+
+def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CONTROL_DELAY,
+             delay_samples=1, link_locked=False, rtol=1e-6, atol=1e-9, law=None):
+    """Simulate the finger under ``ctrl`` with a sample-and-hold controller and a control delay.
+
+    Every ``sample_time`` the controller reads the state and computes the motor torques; they are
+    applied ``delay_samples`` samples later and held until the next update. Between updates the
+    nonlinear model is integrated with :func:`scipy.integrate.solve_ivp`. With
+    ``sample_time=None`` the controller acts continuously, without delay.
+
+    Parameters
+    ----------
+    ctrl : FingerController
+    t_final : float
+        Duration, s.
+    reference : callable
+        ``reference(t)``: desired joint positions (``mode="position"``) or tendon forces
+        (``mode="force"``).
+    mode : {"position", "force"}
+    x0 : array_like, optional
+        Initial state ``[theta, q, theta', q']``; default :meth:`FingerController.equilibrium`.
+    sample_time : float or None
+    delay_samples : int
+    link_locked : bool
+        Hold the joints still (force experiments on a clamped finger).
+    rtol, atol : float
+        Tolerances of ``solve_ivp``.
+    law : callable, optional
+        ``law(x, reference_value) -> motor torques`` to use instead of ``ctrl``'s own law (``ctrl``
+        still supplies the finger and the rest state), e.g. a controller written in a lab.
+
+    Returns
+    -------
+    types.SimpleNamespace
+        ``t``, ``x`` (rows are states), ``theta``, ``q``, ``theta_dot``, ``q_dot``, ``tau`` (applied
+        torques), ``force`` (tendon forces), ``reference``.
+
+    Examples
+    --------
+    >>> fg = default_finger()
+    >>> Kp, Kd = force_gains_for_bandwidth(fg, 300.0)
+    >>> ctrl = FingerController(fg, Kp, Kd)
+    >>> out = simulate(ctrl, 0.02, lambda t: np.array([25.0, 25.0]), mode="force", link_locked=True)
+    >>> bool(abs(out.force[-1, 0] - 25.0) < 0.5)
+    True
+    """
+    fg = ctrl.finger
+    m, n = fg.m, fg.n
+    if mode not in ("position", "force"):
+        raise ValueError(f"expected mode 'position' or 'force', got {mode!r}")
+    if law is None:
+        law = ctrl.motor_torque_for_position if mode == "position" else ctrl.motor_torque_for_forces
+    x = ctrl.equilibrium() if x0 is None else np.asarray(x0, float).copy()
+
+    if sample_time is None:
+        def rhs(t, z):
+            return _rhs(fg, law(z, reference(t)), link_locked)(t, z)
+        t_eval = np.linspace(0.0, t_final, max(int(t_final / 1e-4), 2) + 1)
+        sol = scipy.integrate.solve_ivp(rhs, (0.0, t_final), x, t_eval=t_eval, rtol=rtol, atol=atol, method="LSODA")
+        ts, xs = sol.t, sol.y.T
+        taus = np.array([law(z, reference(t)) for t, z in zip(ts, xs)])
+    else:
+        steps = int(round(t_final / sample_time))
+        ts = np.arange(steps + 1) * sample_time
+        xs = np.empty((steps + 1, x.size))
+        taus = np.zeros((steps + 1, m))
+        pending = [law(x, reference(0.0))] * delay_samples  # as if the controller had run before t = 0
+        xs[0] = x
+        for k in range(steps):
+            pending.append(law(x, reference(ts[k])))
+            tau = pending.pop(0)
+            taus[k] = tau
+            sol = scipy.integrate.solve_ivp(_rhs(fg, tau, link_locked), (ts[k], ts[k + 1]), x, rtol=rtol, atol=atol,
+                                            first_step=ts[k + 1] - ts[k])
+            x = sol.y[:, -1]
+            xs[k + 1] = x
+        taus[-1] = taus[-2] if steps else taus[-1]
+    refs = np.array([np.atleast_1d(reference(t)) for t in ts])
+    theta, q = xs[:, :m], xs[:, m:m + n]
+    force = np.array([fg.tendon_force(a, b) for a, b in zip(theta, q)])
+    return types.SimpleNamespace(t=ts, x=xs, theta=theta, q=q, theta_dot=xs[:, m + n:2 * m + n],
+                                 q_dot=xs[:, 2 * m + n:], tau=taus, force=force, reference=refs)
+
+
+def frequency_response(ctrl, omega, delay=0.0):
+    """Gain and phase from ``q_des`` to ``q`` of the linearised loop at frequencies ``omega`` (rad/s).
+
+    The reference enters through the impedance law (``q_des`` shifts the stiffness term); a pure
+    control delay multiplies the controller's contribution by ``exp(-j omega delay)``.
+
+    Parameters
+    ----------
+    ctrl : FingerController
+    omega : array_like
+        Frequencies, rad/s.
+    delay : float, optional
+        Control delay, s.
+
+    Returns
+    -------
+    numpy.ndarray (complex)
+        ``Q(j omega) / Q_des(j omega)`` for a single joint (first joint otherwise).
+
+    Examples
+    --------
+    >>> fg = default_finger()
+    >>> Kp, Kd = force_gains_for_bandwidth(fg, 1000.0)
+    >>> round(float(abs(frequency_response(FingerController(fg, Kp, Kd, 4e-3, 2.4e-5), [1e-6])[0])), 6)
+    1.0
+    """
+    fg = ctrl.finger
+    m, n = fg.m, fg.n
+    N = 2 * (m + n)
+    A_cl = closed_loop_matrix(ctrl)
+    # split into plant (no control) and controller parts: A_cl = A_plant + B_u K_x
+    ctrl0 = dataclasses.replace(ctrl, Kp=0 * np.asarray(ctrl.Kp, float), Kd=0 * np.asarray(ctrl.Kd, float),
+                                Kp_imp=0 * np.asarray(ctrl.Kp_imp, float), Kd_imp=0 * np.asarray(ctrl.Kd_imp, float),
+                                feedforward=False, friction_compensation=False)
+    A_plant = closed_loop_matrix(ctrl0)
+    A_ctrl = A_cl - A_plant
+    # q_des enters like -q inside the impedance stiffness term only (not through theta_des's P q)
+    ctrl_imp0 = dataclasses.replace(ctrl, Kp_imp=0 * np.asarray(ctrl.Kp_imp, float))
+    b_ref = -(A_cl - closed_loop_matrix(ctrl_imp0))[:, m:m + n] @ np.eye(n)[:, 0]
+    out = []
+    for w in np.atleast_1d(np.asarray(omega, float)):
+        lag = np.exp(-1j * w * delay)
+        Aw = A_plant + lag * A_ctrl
+        x = np.linalg.solve(1j * w * np.eye(N) - Aw, lag * b_ref)
+        out.append(x[m])
+    return np.array(out)
+
+
+def sine_gain(ctrl, omega, amplitude=0.01, periods=8, **simulate_options):
+    """Gain ``|q| / |q_des|`` of the nonlinear finger for a sinusoidal joint target, measured by simulation.
+
+    The target ``amplitude sin(omega t)`` is simulated with :func:`simulate` for ``periods`` periods;
+    a sine, a cosine and an offset are fitted (least squares) to the joint motion of the second half.
+
+    Parameters
+    ----------
+    ctrl : FingerController
+    omega : float
+        rad/s.
+    amplitude : float
+        rad; small, so the loop stays near its linearisation.
+    periods : int
+    **simulate_options
+        Passed to :func:`simulate` (``sample_time``, ``delay_samples``...).
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> fg = default_finger()
+    >>> Kp, Kd = force_gains_for_bandwidth(fg, 1000.0)
+    >>> bool(sine_gain(FingerController(fg, Kp, Kd, 4e-3, 2.4e-5), 300.0, periods=6) < 0.5)   # far above resonance
+    True
+    """
+    T = periods * 2 * np.pi / omega
+    out = simulate(ctrl, T, lambda t: np.array([amplitude * np.sin(omega * t)] * ctrl.finger.n), **simulate_options)
+    keep = out.t > T / 2
+    basis = np.column_stack([np.sin(omega * out.t[keep]), np.cos(omega * out.t[keep]), np.ones(keep.sum())])
+    c = np.linalg.lstsq(basis, out.q[keep, 0], rcond=None)[0]
+    return float(np.hypot(c[0], c[1]) / amplitude)
