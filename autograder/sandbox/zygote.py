@@ -1,0 +1,118 @@
+"""The zygote: imports the heavy libraries once, then forks a monitor per spawn request.
+
+The monitor and what it forks are in :mod:`autograder.sandbox.jail`.
+
+It runs inside bubblewrap when available and never executes student code itself.
+"""
+from __future__ import annotations
+
+import gc
+import json
+import os
+import select
+import signal
+import socket
+import sys
+
+from autograder.sandbox.jail import _monitor
+from autograder.sandbox.linux import PR_SET_PDEATHSIG, _prctl
+
+
+PRELOAD = ("numpy", "scipy", "scipy.signal", "scipy.linalg", "scipy.optimize", "scipy.integrate", "control",
+           "matplotlib", "matplotlib.pyplot", "sympy", "pymunk", "course", "sim",
+           "autograder.runner", "autograder.plain", "autograder.notebook")
+
+
+def zygote_main():
+    """Entry point of the zygote: pre-import, then fork a monitor per spawn request."""
+    ctl_fd, in_bwrap = int(sys.argv[1]), sys.argv[2] == "1"
+    _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)  # the grader died: so does the zygote (bwrap or not)
+    ctl = socket.socket(fileno=ctl_fd)
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    for name in PRELOAD:
+        try:
+            __import__(name)
+        except Exception:
+            pass
+    try:  # every lab forbids course.models in graded functions: its modules are loaded once, here
+        from autograder.rules import _import_all
+        import course.models
+
+        _import_all(course.models)
+    except Exception:
+        pass
+    try:
+        import matplotlib.pyplot as plt
+
+        plt.figure()
+        plt.close("all")
+        from autograder import runner
+
+        runner.read_notebook(b'{"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": '
+                             b'[{"cell_type": "code", "source": "", "metadata": {}, "outputs": [], "execution_count": null}]}')
+        # an old-format notebook goes through nbformat: import and warm it here, not in each child's first seconds
+        runner.read_notebook(b'{"nbformat": 3, "nbformat_minor": 0, "metadata": {}, "worksheets": [{"metadata": {}, '
+                             b'"cells": [{"cell_type": "code", "input": "", "language": "python", "metadata": {}, '
+                             b'"outputs": []}]}]}')
+    except Exception:
+        pass
+    gc.collect()
+    gc.freeze()  # keep the imported heap shared with the children (copy-on-write)
+    features = {"in_bwrap": in_bwrap, "uid": os.getuid()}
+    ctl.send(json.dumps({"op": "hello", "features": features}).encode())
+    children = {}
+    while True:
+        try:
+            ready, _, _ = select.select([ctl], [], [], 0.5)
+        except InterruptedError:
+            ready = []
+        _reap(children)
+        if not ready:
+            continue
+        try:
+            msg, fds, _flags, _addr = socket.recv_fds(ctl, 65536, 4)
+        except OSError:
+            break
+        if not msg:
+            break
+        try:
+            req = json.loads(msg)
+        except ValueError:
+            req = {}
+        if req.get("op") == "spawn" and len(fds) == 2:
+            pid = os.fork()
+            if pid == 0:
+                try:
+                    _monitor(req, fds, ctl, in_bwrap)
+                except BaseException:
+                    import traceback
+
+                    traceback.print_exc()
+                finally:
+                    os._exit(70)
+            children[req["token"]] = pid
+        elif req.get("op") == "kill":
+            pid = children.get(req.get("token"))
+            if pid:
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+        for fd in fds:
+            os.close(fd)
+    for pid in children.values():
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    _reap(children, block=True)
+
+
+def _reap(children, block=False):
+    for token, pid in list(children.items()):
+        try:
+            done, _ = os.waitpid(pid, 0 if block else os.WNOHANG)
+        except ChildProcessError:
+            done = pid
+        if done:
+            del children[token]
