@@ -32,6 +32,7 @@ _INSTRUCTOR_PATHS = ("solutions", "autograder/checks", "autograder/mutants", "au
 #: Modules of ``autograder/`` a student needs for ``check()`` in a notebook (the sandbox and the
 #: batch grader stay with the instructor).
 _STUDENT_AUTOGRADER_FILES = ("__init__.py", "framework.py", "results.py", "plain.py", "rules.py", "runner.py",
+                             "notebooks.py", "execution.py", "students.py", "registry.py",
                              "notebook.py", "pytest_plugin.py")
 
 #: Files of the bundled packages that are instructor tooling (grading, release, checking).

@@ -1,0 +1,164 @@
+"""The worker pool of ``course grade``: grading processes forked to share one zygote, or a dask cluster.
+
+Both take ``(student_id, path)`` pairs and hand every result to the caller's ``record``; the
+batch (:mod:`autograder.batch`) decides what is written.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import threading
+
+
+def _fork_workers(grader, lab, root, limits, load):
+    """Fork ``grader.jobs`` grading processes that share ``grader``'s zygote; return ``[(pid, conn)]``."""
+    from multiprocessing import Pipe
+
+    from autograder.grading import Grader
+    from autograder.sandbox import PR_SET_PDEATHSIG, _prctl
+
+    workers = []
+    for i in range(grader.jobs):
+        parent_conn, child_conn = Pipe()
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:
+            code = 0
+            try:
+                _prctl(PR_SET_PDEATHSIG, 9)
+                parent_conn.close()
+                for _, other in workers:
+                    other.close()
+                # only the parent reads the zygote's hello; it sends work only once the zygote is up
+                if grader.sandbox.features is None:
+                    grader.sandbox.features = {}
+                worker = Grader(lab, root, jobs=1, limits=limits, sandbox=grader.sandbox, slot_base=i)
+                while True:
+                    try:
+                        task = child_conn.recv()
+                    except (EOFError, OSError):
+                        break
+                    if task is None:
+                        break
+                    sid, path = task
+                    child_conn.send(worker.grade(sid, load(path), _name(path)))
+            except BaseException:
+                code = 1
+            finally:
+                os._exit(code)
+        child_conn.close()
+        workers.append((pid, parent_conn))
+    return workers
+
+
+def _dispatch(workers, todo, record):
+    """Feed submissions to the worker processes; return the ids left ungraded (a worker died)."""
+    import queue as _queue
+
+    tasks = _queue.Queue()
+    for item in todo:
+        tasks.put(item)
+    lost = []
+    lost_lock = threading.Lock()
+
+    def drive(conn):
+        while True:
+            try:
+                sid, path = tasks.get_nowait()
+            except _queue.Empty:
+                break
+            try:
+                conn.send((sid, path))
+                result = conn.recv()
+            except (EOFError, OSError):
+                with lost_lock:
+                    lost.append(sid)
+                return
+            record(result, sid)
+        try:
+            conn.send(None)
+        except OSError:
+            pass
+
+    threads = [threading.Thread(target=drive, args=(conn,), daemon=True) for _, conn in workers]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for pid, conn in workers:
+        conn.close()
+        try:
+            os.waitpid(pid, 0)
+        except ChildProcessError:
+            pass
+    while not tasks.empty():
+        lost.append(tasks.get_nowait()[0])
+    return lost
+
+
+def _name(path):
+    return path.name if path is not None else None
+
+
+def _run_dask(address, lab, root, todo, load, record, limits, use_bwrap, jobs, module, version, log=print):
+    """Grade ``todo`` on a dask cluster; return the ids no worker could grade.
+
+    Every task key names this run and the submission (two runs on one scheduler never share a
+    task), each result is checked against the submission it claims to be for before it is
+    recorded (:func:`_mismatch`), and a worker that fails costs only its own tasks: they go to
+    the other workers, and a submission no worker can grade is recorded with status ``error``.
+    """
+    import hashlib
+    import uuid
+
+    from dask.distributed import Client, as_completed
+
+    from autograder.grading import failure_record, grade_task
+
+    run = uuid.uuid4().hex[:12]
+    with Client(address) as client:
+        pending = {}
+
+        def submit(sid, path, data, attempt, avoid):
+            digest = hashlib.sha256(sid.encode("utf-8", "surrogateescape")).hexdigest()[:12]
+            extra = {}
+            if avoid:
+                allowed = [w for w in client.scheduler_info()["workers"] if w not in avoid]
+                if not allowed:
+                    return None
+                extra = {"workers": allowed, "allow_other_workers": False}
+            fut = client.submit(grade_task, lab, str(root), sid, data, _name(path), limits.to_dict(), use_bwrap,
+                                jobs or 2, pure=False, key=f"grade-{lab}-{run}-{digest}-{attempt}", **extra)
+            pending[fut.key] = (sid, path, data, attempt, avoid)
+            return fut
+
+        futures = [submit(sid, path, load(path), 0, frozenset()) for sid, path in todo]
+        queue = as_completed(futures)
+        for future in queue:
+            sid, path, data, attempt, avoid = pending.pop(future.key)
+            try:
+                outcome = future.result()
+                bad_worker, why = (outcome[1], outcome[2]) if outcome[0] != "ok" else (None, None)
+            except Exception as exc:  # the worker died, or the task could not run
+                outcome, bad_worker, why = None, None, f"{type(exc).__name__}: {exc}"
+                try:
+                    bad_worker = next(iter(client.who_has(future).get(future.key, ())), None)
+                except Exception:
+                    pass
+            if why is None:
+                record(outcome[1], sid)
+                continue
+            retry = None
+            if attempt < 3:
+                retry = submit(sid, path, data, attempt + 1, avoid | ({bad_worker} if bad_worker else set()))
+            if retry is not None:
+                log(f"{sid}: worker {bad_worker or '?'} failed ({why}); trying another worker")
+                queue.add(retry)
+            else:
+                log(f"{sid}: no worker could grade it ({why})")
+                from autograder import resume
+
+                record(failure_record(lab, module, sid, _name(path), f"no dask worker could grade it: {why}",
+                                      sha256=resume.content_hash(data), checks_version=version), sid)
+    return []
