@@ -21,16 +21,39 @@ from pathlib import Path
 
 import nbformat
 
-from course.layout import CourseLayout
+from course.layout import CourseLayout, natural_key
 
 __all__ = ["lab_names", "generate_lab", "public_checks_source", "release", "build_student_bundle",
-           "ReleaseError"]
+           "student_readme", "STUDENT_MAKEFILE", "ReleaseError"]
 
 # kept importable under their old names; the one definition is course.layout.CourseLayout
 STUDENT_AUTOGRADER_FILES = CourseLayout.STUDENT_AUTOGRADER_FILES
 BUNDLE_TOP_FILES = CourseLayout.BUNDLE_TOP_FILES
 INSTRUCTOR_ONLY = CourseLayout.INSTRUCTOR_ONLY_FILES
 _IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints")
+
+#: The student bundle's Makefile: ``make venv`` creates ``.venv`` from the lock and installs the kit
+#: itself (without it a lab fails with ``ModuleNotFoundError: autograder``); ``make lab`` opens JupyterLab.
+STUDENT_MAKEFILE = """\
+# `make venv` once: .venv with every package pinned in requirements.lock, and this kit itself.
+# `make lab` then opens JupyterLab. Needs Python 3.11 (3.11.2 or newer).
+PYTHON ?= $(shell command -v python3.11 || command -v python3)
+VENV   := .venv
+STAMP  := $(VENV)/.installed
+
+.PHONY: venv lab
+
+$(STAMP): requirements.lock pyproject.toml
+\t@test -x $(VENV)/bin/python || $(PYTHON) -m venv $(VENV)
+\t$(VENV)/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
+\t$(VENV)/bin/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+\t@touch $(STAMP)
+
+venv: $(STAMP)
+
+lab: $(STAMP)
+\t$(VENV)/bin/jupyter lab
+"""
 
 
 class ReleaseError(RuntimeError):
@@ -179,6 +202,130 @@ def public_checks_source(source, filename="<checks>"):
     return ast.unparse(tree) + "\n"
 
 
+def _notebook_title(path):
+    """The first line of a notebook's first markdown cell, without the leading ``#``."""
+    try:
+        nb = nbformat.read(path, as_version=4)
+    except Exception:
+        return path.stem
+    for cell in nb.cells:
+        if cell.cell_type == "markdown" and cell.source.strip():
+            return cell.source.strip().splitlines()[0].lstrip("#").strip()
+    return path.stem
+
+
+def student_readme(labs, chapters):
+    """Return the README of the student bundle: what it holds, set-up, the student id, ``check()``, submitting.
+
+    Parameters
+    ----------
+    labs : list of (str, str)
+        ``(relative notebook path, title)`` of every released lab, in natural order.
+    chapters : list of (str, str)
+        ``(relative notebook path, title)`` of every chapter.
+
+    Returns
+    -------
+    str
+        Markdown; its first ``bash`` block is the set-up command (``tests/autograder/test_student_bundle.py``
+        runs it as written).
+
+    Examples
+    --------
+    >>> text = student_readme([("labs/lab1/lab1.ipynb", "Lab 1")], [])
+    >>> "make venv" in text and "COURSE_STUDENT_ID" in text
+    True
+    """
+    lab_rows = "\n".join(f"| `{path}` | {title} |" for path, title in labs) or "| (none yet) | |"
+    chapter_rows = "\n".join(f"| `{path}` | {title} |" for path, title in chapters) or "| (none) | |"
+    return f"""\
+# Feedback control and robotics: the student bundle
+
+Everything you need to do the labs on your own computer: the lab notebooks to fill in, the chapters that
+explain the theory, and the self-checks that tell you what is still wrong.
+
+## What is in it
+
+| path | what |
+| --- | --- |
+| `labs/` | the lab notebooks you fill in and submit |
+| `chapters/` | the theory, one notebook per topic (run them, change them) |
+| `course/`, `sim/`, `autograder/`, `coursekit/` | the course's code: models, the simulator, the self-checks, the `course` command |
+| `Makefile`, `pyproject.toml`, `requirements.lock` | the set-up: every package pinned to a tested version |
+
+Labs:
+
+| notebook | topic |
+| --- | --- |
+{lab_rows}
+
+Chapters:
+
+| notebook | topic |
+| --- | --- |
+{chapter_rows}
+
+## Set up (once)
+
+You need Python 3.11 (3.11.2 or newer) and `make`. In this folder run:
+
+```bash
+make venv
+```
+
+It creates `.venv/` with every package at the version in `requirements.lock`, and installs this kit into it
+(the notebooks import `autograder`, `course` and `sim` from it). It takes a few minutes the first time.
+Without `make` (for example on Windows), the same three steps by hand:
+
+```
+python3.11 -m venv .venv
+.venv/bin/python -m pip install -r requirements.lock
+.venv/bin/python -m pip install --no-deps --no-build-isolation -e .
+```
+
+(on Windows the programs are in `.venv\\Scripts\\` instead of `.venv/bin/`).
+
+## Your student id: set it before you start
+
+Every lab draws **your own** numbers (your arm's inertia, your motor, your delay) from your student id, and the
+grader uses the same id to check your answers. Set it in the terminal that starts JupyterLab:
+
+```bash
+export COURSE_STUDENT_ID=your-id    # the id your course gave you (Windows: set COURSE_STUDENT_ID=your-id)
+.venv/bin/jupyter lab               # then open labs/lab1/lab1.ipynb
+```
+
+On the course's JupyterHub the id is your hub user name (`JUPYTERHUB_USER`), so there is nothing to set.
+With neither variable set, the labs use the id `anonymous` and `check()` prints a warning at the top of its
+table: those are not your numbers, and what you compute with them will not match your grade.
+
+## Working on a lab
+
+Write each function where it says `raise NotImplementedError`. Under each function a `grade("name")` cell
+shows the points it earns on the public checks and, for each failing check, one line saying why. At the end of
+the notebook:
+
+```python
+check()                     # every public check of this lab, as a table with the reason of each failure
+check("closed_loop_poles")  # the checks of one function
+```
+
+A failing check says what it called, with which inputs, what kind of answer it expected and what came back.
+The figure and table cells use your functions; while one is unwritten or returns something unexpected they
+print a short note naming it instead of stopping, so "Run all" always reaches `check()`. The same checks, and
+some hidden ones with other inputs, grade your submission: passing every public check is necessary, not
+sufficient.
+
+## Submitting
+
+Save the notebook (with your answers to the written questions) and hand in the `.ipynb` file, keeping its name
+(`labs/lab1/lab1.ipynb` is handed in as `lab1.ipynb`). On the course's JupyterHub use the Assignments tab, or
+`nbgrader submit lab1 --course=<course id>` in a terminal; otherwise upload the file where your course asks.
+You may submit again; the newest submission counts. Do not rename the functions or delete the `grade(...)`
+cells: the grader looks for them.
+"""
+
+
 def build_student_bundle(root, dist, labs_dir=None):
     """Write the student bundle: labs, chapters, course, sim and the public checks.
 
@@ -214,6 +361,13 @@ def build_student_bundle(root, dist, labs_dir=None):
     for name in BUNDLE_TOP_FILES:
         if (root / name).is_file():
             shutil.copy2(root / name, dist / name)
+    labs = [(p.relative_to(dist).as_posix(), _notebook_title(p))
+            for lab in sorted((d.name for d in (dist / "labs").iterdir() if d.is_dir()) if (dist / "labs").is_dir()
+                              else [], key=natural_key)
+            for p in sorted((dist / "labs" / lab).glob("*.ipynb"))]
+    chapters = [(p.relative_to(dist).as_posix(), _notebook_title(p)) for p in sorted((dist / "chapters").glob("*.ipynb"))]
+    (dist / "README.md").write_text(student_readme(labs, chapters), encoding="utf-8")
+    (dist / "Makefile").write_text(STUDENT_MAKEFILE, encoding="utf-8")
     package = Path(__file__).resolve().parent
     (dist / "autograder" / "checks").mkdir(parents=True)
     for name in STUDENT_AUTOGRADER_FILES:

@@ -40,7 +40,8 @@ _INSTRUCTOR_ONLY_FILES = ("course/nbgrader_config.py", "coursekit/commands/relea
 
 #: Folders copied whole into the student bundle, and the top-level files that go with them.
 _BUNDLE_FOLDERS = ("chapters", "course", "sim", "coursekit")
-_BUNDLE_TOP_FILES = ("README.md", "pyproject.toml", "requirements.lock", "requirements.in")
+# (the bundle's README.md and Makefile are written for students by autograder.release, not copied)
+_BUNDLE_TOP_FILES = ("pyproject.toml", "requirements.lock", "requirements.in")
 
 _LAB_NAME = re.compile(r"[A-Za-z0-9_]+")
 
