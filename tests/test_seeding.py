@@ -35,3 +35,16 @@ def test_current_student_from_environment(monkeypatch):
     assert current_student_id() == "hubuser"
     monkeypatch.setenv("COURSE_STUDENT_ID", "graded")
     assert current_student_id() == "graded"
+
+
+def test_warning_when_no_student_id_is_set(monkeypatch):
+    from course.seeding import current_student_id, student_id_warning
+
+    for name in ("COURSE_STUDENT_ID", "JUPYTERHUB_USER"):
+        monkeypatch.delenv(name, raising=False)
+    text = student_id_warning()
+    assert current_student_id() == "anonymous" and "anonymous" in text and "export COURSE_STUDENT_ID=" in text
+    monkeypatch.setenv("JUPYTERHUB_USER", "ana")
+    assert student_id_warning() is None and current_student_id() == "ana"
+    monkeypatch.setenv("COURSE_STUDENT_ID", "s1")
+    assert student_id_warning() is None and current_student_id() == "s1"
