@@ -19,9 +19,10 @@ import warnings
 from pathlib import Path
 
 from autograder import framework, runner
+from course.seeding import student_id_warning
 from autograder.rules import LabRules
 
-__all__ = ["check", "grade", "format_table"]
+__all__ = ["check", "grade", "format_table", "failure_lines"]
 
 
 def _caller_globals(depth=2):
@@ -143,6 +144,9 @@ def check(function=None, *, lab=None):
         with contextlib.redirect_stdout(io.StringIO()):
             results = framework.run_checks(module, student, lab=lab, student_id=_student_id(), hidden=False,
                                            function=function)
+    warning = student_id_warning()
+    if warning and not os.environ.get(runner.GRADING_FLAG):
+        print(warning)
     if not results:
         print(f"no public checks for {function!r} in {lab}" if function else f"no public checks in {lab}")
         return None
@@ -181,7 +185,8 @@ def _silenced():
 def grade(function, hidden=False, *, lab=None):
     """Return the points this notebook's ``function`` earns on the lab's public (or hidden) checks.
 
-    Used by nbgrader test cells. Prints nothing; never raises (a problem scores 0).
+    Used by nbgrader test cells. Prints one line per failing public check (the message of
+    ``check()``; nothing for hidden checks), writes nothing to stderr, never raises (a problem scores 0).
 
     Parameters
     ----------
@@ -208,4 +213,42 @@ def grade(function, hidden=False, *, lab=None):
                                            hidden=bool(hidden), function=function)
     except Exception:
         return 0.0
+    if not hidden:  # hidden checks say nothing here: their inputs stay hidden
+        lines = failure_lines(results)
+        if lines:
+            print(lines)
     return float(sum(r["points"] for r in results))
+
+
+def failure_lines(results):
+    """Return what a ``grade()`` cell prints: one line per failing check, with the message ``check()`` shows.
+
+    A function not written yet gets one line, not one per check.
+
+    Parameters
+    ----------
+    results : list of dict
+        Check records (see :func:`autograder.framework.run_check`).
+
+    Returns
+    -------
+    str
+        The lines (empty when every check passed).
+
+    Examples
+    --------
+    >>> failure_lines([{"name": "test_a", "functions": ["f"], "status": "failed", "message": "f(1) gave 2, expected 1"},
+    ...                {"name": "test_b", "functions": ["f"], "status": "passed", "message": ""}])
+    'test_a: f(1) gave 2, expected 1'
+    """
+    lines, waiting = [], []
+    for r in results:
+        if r["status"] == "passed":
+            continue
+        if r["status"] == "not yet done":
+            waiting += [f for f in r["functions"] if f not in waiting]
+            continue
+        message = " ".join((r["message"] or r["status"]).split())
+        lines.append(f"{r['name']}: {message}")
+    lines += [f"{f} is not written yet (it still raises NotImplementedError)." for f in waiting]
+    return "\n".join(lines)

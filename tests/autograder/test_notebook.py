@@ -37,7 +37,7 @@ def test_check_prints_table_and_not_yet_done(toy_root, capsys):
     assert "poles" not in out.split("public checks")[0].split("\n", 2)[2]
 
 
-def test_grade_returns_points_and_writes_no_stderr(toy_root, capfd):
+def test_grade_returns_points_says_why_and_writes_no_stderr(toy_root, capfd):
     ns = {"LAB": "toylab", "np": np}
     exec("import sys, warnings\n"
          "def dc_gain(num, den):\n    print('noise', file=sys.stderr); warnings.warn('w')\n"
@@ -47,7 +47,10 @@ def test_grade_returns_points_and_writes_no_stderr(toy_root, capfd):
          "out = (grade('dc_gain'), grade('dc_gain', hidden=True), grade('poles'), grade('poles', hidden=True))", ns)
     assert ns["out"] == (1.0, 2.0, 0.0, 0.0)
     captured = capfd.readouterr()
-    assert captured.err == "" and captured.out == ""
+    # the student's own noise is silenced; each failing public check gets one line (hidden ones none)
+    assert captured.err == "" and "noise" not in captured.out
+    lines = captured.out.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("test_poles_second_order: Called poles(") and "shape" in lines[0]
 
 
 def test_grade_finds_lab_from_function_name(toy_root):
