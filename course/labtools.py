@@ -14,7 +14,30 @@ import re
 import traceback
 import types
 
-__all__ = ["pending"]
+__all__ = ["pending", "being_graded"]
+
+
+def being_graded():
+    """Return True while the autograder executes the notebook (no one watches its figures then).
+
+    Cells use it to skip work that only draws, such as an animation; everything a check needs
+    still runs.
+
+    Returns
+    -------
+    bool
+        True when the ``AUTOGRADER_GRADING`` environment variable is set by the grader.
+
+    Examples
+    --------
+    >>> import os
+    >>> os.environ.pop("AUTOGRADER_GRADING", None) and None
+    >>> being_graded()
+    False
+    """
+    import os
+
+    return bool(os.environ.get("AUTOGRADER_GRADING"))
 
 
 def _unfinished_function(exc):
