@@ -102,6 +102,14 @@ def _as_vector(got, n, what, inputs):
 # flexible_joint_matrices(params) -> (A, B)
 # ---------------------------------------------------------------------------------------------
 
+def _float_matrix(x, what, inputs):
+    """``x`` as a float array, or a failure naming what came back (a nested tuple cannot be converted)."""
+    try:
+        return np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        fail(f"expected a matrix of numbers, got a {type(x).__name__}: {x!r:.200}", what=what, inputs=inputs)
+
+
 def _check_matrices(student, params):
     inputs = {"params": params}
     got = student.call("flexible_joint_matrices", params)
@@ -109,11 +117,11 @@ def _check_matrices(student, params):
         fail("expected a pair (A, B)", what="state-space matrices", inputs=inputs)
     A, B = got
     plant = _plant(params)
-    expect_close(np.asarray(A, dtype=float), plant.A, rtol=1e-7, atol=1e-12 * float(np.abs(plant.A).max()),
+    expect_close(_float_matrix(A, "A", inputs), plant.A, rtol=1e-7, atol=1e-12 * float(np.abs(plant.A).max()),
                  what="A for the state [q, q', theta, theta'] (4 x 4, within 1e-7 relative)", inputs=inputs,
                  hint="Row 2 is the link's acceleration (divide by m), row 4 the motor's (divide by b); "
                       "the spring pulls each inertia towards the other.")
-    B = np.asarray(B, dtype=float)
+    B = _float_matrix(B, "B", inputs)
     if B.size != 4:
         fail(f"expected B with 4 entries (shape (4, 1)), got shape {B.shape}", what="input matrix B", inputs=inputs)
     expect_close(B.reshape(4, 1), plant.B, rtol=1e-7, atol=1e-12 * float(np.abs(plant.B).max()),
