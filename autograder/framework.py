@@ -684,7 +684,7 @@ def evaluate_tf(sys, s):
     if k:
         num, den = num[:-k], den[:-k]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        return np.polyval(num, s) / np.polyval(den, s)
+        return np.divide(np.polyval(num, s), np.polyval(den, s))
 
 
 def _trailing_zeros(c):

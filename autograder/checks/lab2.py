@@ -235,11 +235,11 @@ def _partial_fraction_terms(num, den):
     degree, lead = D.degree(), float(D.LC())
     columns, keys = [], []
     for p, m in roots:
-        for k in range(1, m + 1):
-            others = [q for q, mq in roots for _ in range(mq - (k if q == p else 0))]
+        for power in range(1, m + 1):
+            others = [q for q, mq in roots for _ in range(mq - (power if q == p else 0))]
             poly = lead * np.poly(others) if others else np.array([lead])
             columns.append(np.concatenate([np.zeros(degree - poly.size, dtype=complex), poly]))
-            keys.append((complex(round(p.real, 6), round(p.imag, 6)), k))
+            keys.append((complex(round(p.real, 6), round(p.imag, 6)), power))
     rhs = np.array([float(c) for c in num], dtype=complex)
     rhs = np.concatenate([np.zeros(degree - rhs.size, dtype=complex), rhs])
     coefficients = np.linalg.solve(np.array(columns).T, rhs)
