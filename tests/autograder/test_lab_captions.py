@@ -4,6 +4,7 @@ Lab 3, figure 1: the question under the figure says whether the student's curve 
 checked for 200 random ids against the rightmost root computed by an independent method
 (``course.models.latency``, verified by the argument principle) on the figure's own grid.
 """
+from course import nbcells
 import contextlib
 import io
 
@@ -21,7 +22,7 @@ IDS = [f"id-{i}-{int(x)}" for i, x in enumerate(np.random.default_rng(23).intege
 def _cells(lab, notebook):
     nb = nbformat.read(LAYOUT.solution_notebook(lab) if notebook == "solution" else LAYOUT.released_notebook(lab),
                        as_version=4)
-    inputs = next(c.source for c in nb.cells if c.metadata.get("nbgrader", {}).get("grade_id") == "inputs")
+    inputs = next(c.source for c in nb.cells if nbcells.grade_id(c) == "inputs")
     questions = [c.source for c in nb.cells if "figure-question" in c.metadata.get("tags", [])]
     return inputs, questions, nb
 

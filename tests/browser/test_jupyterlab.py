@@ -389,12 +389,12 @@ def _fill_in_candidate(solution_nb, released_nb, public_functions):
         except SyntaxError:
             continue
         defs = [n.name for n in tree.body if isinstance(n, ast.FunctionDef)]
-        if len(defs) != 1 or defs[0] not in public_functions or meta.get("grade_id") not in released_ids:
+        if len(defs) != 1 or defs[0] not in public_functions or nbcells.grade_id(cell) not in released_ids:
             continue
         used = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
         if used & (public_functions - {defs[0]}):
             continue
-        return defs[0], src, released_ids[meta["grade_id"]]
+        return defs[0], src, released_ids[nbcells.grade_id(cell)]
     return None
 
 
