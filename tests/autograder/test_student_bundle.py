@@ -18,6 +18,8 @@ import sys
 from pathlib import Path
 
 import nbformat
+
+from course import nbcells
 import pytest
 from packaging.specifiers import SpecifierSet
 
@@ -107,7 +109,7 @@ def test_readme_is_written_for_students(tmp_path):
 
 
 def _graded_functions(nb):
-    return [m for c in nb.cells if c.cell_type == "code" and c.metadata.get("nbgrader", {}).get("grade")
+    return [m for c in nb.cells if c.cell_type == "code" and nbcells.is_grade(c)
             for m in re.findall(r'grade\("(\w+)"', c.source)]
 
 
@@ -119,16 +121,15 @@ def student_notebook(lab, wrong):
     """
     released = nbformat.read(LAYOUT.released_notebook(lab), as_version=4)
     solution = nbformat.read(LAYOUT.solution_notebook(lab), as_version=4)
-    answers = {c.metadata["nbgrader"]["grade_id"]: c.source for c in solution.cells
-               if c.cell_type == "code" and c.metadata.get("nbgrader", {}).get("solution")}
+    answers = {nbcells.grade_id(c): c.source for c in solution.cells
+               if c.cell_type == "code" and nbcells.is_solution(c)}
     graded = _graded_functions(released)
     figure_text = "\n".join(c.source for c in released.cells if c.cell_type == "code" and "pending(" in c.source)
     if wrong is None:
         wrong = next((f for f in graded if re.search(rf"\b{f}\(", figure_text)), graded[0])
     for cell in released.cells:
-        meta = cell.metadata.get("nbgrader", {})
-        if cell.cell_type == "code" and meta.get("solution"):
-            source = "\n".join(line for line in answers[meta["grade_id"]].splitlines()
+        if cell.cell_type == "code" and nbcells.is_solution(cell):
+            source = "\n".join(line for line in answers[nbcells.grade_id(cell)].splitlines()
                                if line.strip() not in ("### BEGIN SOLUTION", "### END SOLUTION"))
             if re.search(rf"^def {wrong}\(", source, re.M):
                 source += (f"\n\n\n_answer_{wrong} = {wrong}\n\n\ndef {wrong}(*args, **kwargs):\n"
@@ -168,7 +169,7 @@ def test_run_all_with_a_wrong_return_type_reaches_check(bundle, lab, tmp_path):
     cells = nbformat.read(executed, as_version=4).cells
     kit = _text(cells[0])
     assert str(bundle) in kit and str(bundle / ".venv") in kit, f"not the bundle's own kit and venv: {kit}"
-    grade_cells = [c for c in cells if c.cell_type == "code" and c.metadata.get("nbgrader", {}).get("grade")
+    grade_cells = [c for c in cells if c.cell_type == "code" and nbcells.is_grade(c)
                    and f'grade("{wrong}"' in c.source]
     assert grade_cells, f"{lab}: no grade cell for {wrong}"
     said = _text(grade_cells[0])
