@@ -188,7 +188,8 @@ class Grader:
         finally:
             self._slots.put(slot)
         # what was graded: the batch checks these before it records the result, and resumes on them
-        rec["submission_sha256"] = resume.content_hash(notebook_bytes)
+        # a refused file (a link, a FIFO) was never read: it has no content to hash
+        rec["submission_sha256"] = resume.content_hash(notebook_bytes if isinstance(notebook_bytes, bytes) else None)
         rec["checks_version"] = self.checks_version
         return rec
 

@@ -44,6 +44,9 @@ def _fork_workers(grader, lab, root, limits, load):
                     sid, path = task
                     child_conn.send(worker.grade(sid, load(path), _name(path)))
             except BaseException:
+                import traceback
+
+                traceback.print_exc()  # the parent reports the submissions this worker left ungraded
                 code = 1
             finally:
                 os._exit(code)
