@@ -346,7 +346,7 @@ def format_inputs(function, inputs):
     return f"{function}({args})" if function else args
 
 
-def _kind(value):
+def kind_of(value):
     """Describe the kind of a value without its numbers (shape, dtype)."""
     if isinstance(value, np.ndarray):
         dt = "complex" if np.iscomplexobj(value) else "real"
@@ -508,12 +508,12 @@ def expect_close(got, expected, *, rtol=1e-6, atol=1e-9, what="the result", inpu
     if exp is None:
         raise TypeError(f"expect_close: the expected value must be numbers, got {type(expected).__name__}")
     tol = f"within rtol={rtol:g}, atol={atol:g}"
-    kind = _kind(exp if exp.ndim else exp[()])
+    kind = kind_of(exp if exp.ndim else exp[()])
     shown = "" if hidden else f" equal to {format_value(exp if exp.ndim else exp[()])}"
     expected_text = f"{kind}{shown} {tol}"
     arr = _as_numeric_array(got)
     if arr is None:
-        raise CheckFailed(_compose(what, inputs, function, expected_text, f"{_kind(got)}: {format_value(got)}",
+        raise CheckFailed(_compose(what, inputs, function, expected_text, f"{kind_of(got)}: {format_value(got)}",
                                    "Return numbers (a float or a numpy array)."))
     if np.any(np.isnan(arr)) and not np.any(np.isnan(exp)):
         raise CheckFailed(_compose(what, inputs, function, expected_text, f"NaN ({format_value(got)})",
@@ -525,7 +525,7 @@ def expect_close(got, expected, *, rtol=1e-6, atol=1e-9, what="the result", inpu
         arr = arr.reshape(())
     if arr.shape != exp.shape:
         raise CheckFailed(_compose(what, inputs, function, expected_text,
-                                   f"{_kind(arr if arr.ndim else arr[()])}: {format_value(got)}",
+                                   f"{kind_of(arr if arr.ndim else arr[()])}: {format_value(got)}",
                                    f"The shape differs: expected {exp.shape}, got {arr.shape}."))
     if np.iscomplexobj(arr) and not np.iscomplexobj(exp):
         if np.all(np.abs(arr.imag) <= atol + rtol * np.abs(arr.real)):
@@ -597,7 +597,7 @@ def expect_equal(got, expected, *, what="the result", inputs=None, function=None
         same = _deep_equal(got, expected)
     if not same:
         shown = "" if hidden else f" equal to {format_value(expected)}"
-        raise CheckFailed(_compose(what, inputs, function, f"{_kind(expected)}{shown}", format_value(got),
+        raise CheckFailed(_compose(what, inputs, function, f"{kind_of(expected)}{shown}", format_value(got),
                                    hint or ""))
 
 

@@ -21,7 +21,7 @@ arrays ``A`` (4 x 4), ``B`` (4 x 1) and an output row ``C`` (1 x 4); the state i
 """
 import numpy as np
 
-from autograder.framework import check, expect_close, expect_equal, expect_true, fail
+from autograder.framework import check, expect_close, expect_equal, expect_true, fail, format_value, kind_of
 from course.models import observer as ob
 from course.models.flexible_joint import FlexibleJoint
 
@@ -123,7 +123,7 @@ def _check_rank(student, A, C, expected, what):
     inputs = {"A": A, "C": C}
     got = student.call("observability_rank", A, C)
     if isinstance(got, (bool, np.bool_)) or not isinstance(got, (int, np.integer)):
-        fail(f"expected an integer rank, got {got!r:.100}", what=what, inputs=inputs)
+        fail(f"expected an integer rank, got {kind_of(got)}: {format_value(got, 100)}", what=what, inputs=inputs)
     expect_equal(int(got), expected, what=what, inputs=inputs,
                  hint="The rank of the observability matrix (np.linalg.matrix_rank), not of A; a rank smaller "
                       "than n means some motion leaves no trace in the output.")
