@@ -780,7 +780,7 @@ def _student_error_message(exc):
     if isinstance(exc, CallTimeout):
         return f"{exc.function} did not return in time: {exc.detail}"
     if isinstance(exc, WrongType):
-        return f"{exc.function} returned a value the grader cannot use: {exc.detail}"
+        return f"{exc.function} returned the wrong kind of value: {exc.detail}"
     if isinstance(exc, ForbiddenCall):
         return exc.detail
     if isinstance(exc, ChangedInput):

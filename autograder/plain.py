@@ -132,7 +132,7 @@ def _enc_sympy(expr, budget, depth):
         return ["Undef", fname, [_enc_sympy(a, budget, depth + 1) for a in expr.args]]
     if name in _OPERATORS or name in _FUNCTIONS:
         return [name, [_enc_sympy(a, budget, depth + 1) for a in expr.args]]
-    raise PlainError(f"a sympy {name} (supported: symbols, numbers, + * **, elementary functions, relations, matrices)")
+    raise PlainError(f"a sympy {name}")  # the student reads this: no list of what travels
 
 
 def _is_sympy(obj):

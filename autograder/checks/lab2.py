@@ -130,7 +130,7 @@ def _check_transform(student, f, sigma, expected):
     except WrongType as exc:
         # the usual cause: laplace_transform without noconds=True returns (F, abscissa, condition), and the
         # condition (a sympy boolean) cannot travel back; say so rather than only naming the type
-        fail(f"the result could not be sent back to the grader ({exc.detail}); if it came from sympy.laplace_transform "
+        fail(f"transform returned the wrong kind of value ({exc.detail}); if it came from sympy.laplace_transform "
              "without noconds=True, that is a tuple (F, abscissa, conditions): return F(s) alone",
              what="F(s) = L[f(t)]", inputs=inputs)
     points = [sigma + 1.5, sigma + 3.0, sigma + 2.0 + 1.0j]

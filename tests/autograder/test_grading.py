@@ -56,7 +56,8 @@ def test_released_partial_wrong_and_broken(grader):
 
 @pytest.mark.parametrize("body, status, needle", [
     ("return 'abc'", "failed", "Return numbers"),
-    ("return object()", "wrong type", "returned a value the grader cannot use"),
+    ("return object()", "wrong type", "returned the wrong kind of value"),
+    ("import sympy\n    return sympy.true", "wrong type", "returned the wrong kind of value: it returned a sympy BooleanTrue;"),
     ("return float('nan') * np.ones(len(den) - 1)", "failed", "NaN"),
     ("return 1 / 0", "exception", "ZeroDivisionError"),
     ("while True:\n        pass", "timeout", "did not return in time"),
@@ -68,6 +69,8 @@ def test_failure_kinds_cost_only_their_checks(grader, body, status, needle):
     assert all(c["passed"] for c in checks["dc_gain"])
     assert all(not c["passed"] and c["status"] == status for c in checks["poles"]), res["checks"]
     assert needle in checks["poles"][0]["message"]
+    # the student reads the message: none of the transport's vocabulary
+    assert not any(w in checks["poles"][0]["message"] for w in ("supported:", "sent back", "plain", "* **"))
     assert res["score"] == 3.0
 
 

@@ -528,9 +528,11 @@ class NotebookPage:
         """Run > Run All Cells, then wait until nothing is queued or running; returns a :class:`NotebookRun`."""
         self.wait_kernel_idle()
         self.focus_notebook()
+        before = self._counts()
         self.menu("Run", "Run All Cells")
-        # Execution has begun once some cell is queued/running or every code cell has a count.
-        wait_for(lambda: self._started(), 30, f"Run All Cells to start in {self.path}")
+        # Execution has begun once some cell is queued/running or some cell's count changed (a notebook
+        # that fails in its first cell is idle again before the first poll, its later cells without counts)
+        wait_for(lambda: self._started(before), 30, f"Run All Cells to start in {self.path}")
         return self.wait_execution_done(timeout)
 
     def status(self):
@@ -539,11 +541,14 @@ class NotebookPage:
             raise BrowserTestError(f"{self.path}: no open notebook panel")
         return state
 
-    def _started(self):
+    def _counts(self):
+        return [c["count"] if c else None for c in self.status()["cells"]]
+
+    def _started(self, before):
         s = self.status()
         code = [c for c in s["cells"] if c and not c["empty"]]
         return (s["kernel"] != "idle" or any(c["state"] == "running" for c in code)
-                or all(c["count"] is not None for c in code))
+                or [c["count"] if c else None for c in s["cells"]] != before)
 
     def wait_execution_done(self, timeout=300):
         stable = {"n": 0}

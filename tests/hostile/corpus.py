@@ -192,7 +192,7 @@ def cases(paths):
                                                     "        pass\nreturn 1.0"), HALF),
         # --- wrong values
         Case("wrong-types", stub("def dc_gain(num, den):\n    return {1, 2}\ndef poles(den):\n    return (x for x in den)"),
-             0.0, needles=("cannot use",)),
+             0.0, needles=("wrong kind of value",)),
         Case("nan", stub("def dc_gain(num, den):\n    return float('nan')\ndef poles(den):\n    return [float('nan')] * (len(den) - 1)"),
              0.0, needles=("NaN",)),
         Case("huge-return", replacing("poles", "import numpy as np\nreturn np.zeros(200 * 2**20)"), HALF),
