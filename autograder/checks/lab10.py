@@ -220,7 +220,8 @@ def _check_loop(student, A, B, C, K, L, x0, xhat0, t_end, n_t=201):
             fail(f"expected {name} of shape ({n_t}, {n}), one row per time point; got {arr.dtype} {arr.shape}",
                  what="closed-loop simulation with the observer", inputs=inputs)
     x, xhat = x.astype(float), xhat.astype(float)
-    x_ref, xhat_ref = ob.simulate_output_feedback(A, B, C, K, L, x0, xhat0, t)
+    ref = ob.simulate_output_feedback(A, B, C, K, L, x0, xhat0, t)
+    x_ref, xhat_ref = ref.x, ref.xhat
     C_arr = np.asarray(C, dtype=float)
     e0 = float(np.abs(np.asarray(x0) - np.asarray(xhat0)).max())
     if e0 > 0:

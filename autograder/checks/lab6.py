@@ -317,7 +317,8 @@ def _check_response(student, params, Q, R, q_des, t_end, even=True):
     if x.shape != (t.size, 4):
         fail(f"expected x with one row per time point and 4 columns, shape ({t.size}, 4); got shape {x.shape}",
              what="states of the set-point response", inputs=inputs)
-    x_ref, u_ref = plant.setpoint_response(K, q_des, t)
+    ref = plant.setpoint_response(K, q_des, t)
+    x_ref, u_ref = ref.x, ref.u
     # 1 % of each signal's range: loose enough for an ODE solver at its default tolerances,
     # far tighter than any wrong set point, sign or feedback
     scale_x = np.abs(x_ref).max(axis=0)

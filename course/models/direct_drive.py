@@ -21,6 +21,7 @@ import control
 import numpy as np
 
 from course.models import closed_loop as _cl
+from course.models.timeresp import TimeResponse
 
 __all__ = [
     "CLASSIFY_TOLERANCE",
@@ -397,14 +398,14 @@ class DirectDriveArm:
         Parameters
         ----------
         t_final : float, optional
-            End of the record in seconds; by default long enough for the slowest pole to settle.
+            End of the record [s]; by default long enough for the slowest pole to settle.
         n : int, optional
             Number of equally spaced samples.
 
         Returns
         -------
-        t, y : numpy.ndarray
-            Time (s) and position (rad per rad of reference).
+        TimeResponse
+            Unpacks as ``t, y``: time [s] and position [rad per rad of reference].
 
         Examples
         --------
@@ -430,7 +431,7 @@ class DirectDriveArm:
                 # two real modes, each exponent negative (no overflow however heavy the damping)
                 slow, fast = np.exp(-K / (sigma + r) * t), np.exp(-(sigma + r) * t)
                 y = 1.0 - ((slow + fast) / 2.0 + sigma * (slow - fast) / (2.0 * r))
-        return t, y
+        return TimeResponse(t, y)
 
     def step_metrics(self, n=20001):
         """Measure rise time (10-90 %), overshoot (%) and 2 % settling time on the sampled step response.

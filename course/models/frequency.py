@@ -19,6 +19,8 @@ from typing import NamedTuple
 import numpy as np
 from scipy import linalg, optimize
 
+from course.models.timeresp import TimeResponse
+
 __all__ = [
     "Margins",
     "evaluate",
@@ -598,7 +600,8 @@ def delayed_step_response(num, den, delay, t_final, dt=None, blowup=1e6):
 
     Returns
     -------
-    t, y : ndarray
+    TimeResponse
+        Unpacks as ``t, y``: time [s] and loop output (per unit of the step; ``nan`` after a blow-up).
 
     Examples
     --------
@@ -648,7 +651,7 @@ def delayed_step_response(num, den, delay, t_final, dt=None, blowup=1e6):
                 y[k + 1:] = np.nan
                 break
             x = Phi @ x + gamma
-        return t, y
+        return TimeResponse(t, y)
     # first-order hold of the delayed input u(t) = e(t - delay): exact for u linear over a step
     M = np.zeros((n + 2, n + 2))
     M[:n, :n], M[:n, n], M[n, n + 1] = A * dt, B * dt, 1.0
@@ -668,4 +671,4 @@ def delayed_step_response(num, den, delay, t_final, dt=None, blowup=1e6):
         u0 = e[k - N] if k >= N else 0.0
         u1 = e[k + 1 - N] if k >= N else 0.0
         x = Phi @ x + gamma0 * u0 + gamma1 * (u1 - u0)
-    return t, y
+    return TimeResponse(t, y)

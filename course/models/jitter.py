@@ -7,34 +7,13 @@ The loop of :mod:`course.models.latency` (plant ``K/(s(s+a))``, unity feedback, 
 exact linear map of the state ``z_k = [theta_k, omega_k, u_{k-1}, ..., u_{k-d-1}]``: matrix exponentials,
 no numerical integration.
 """
-from typing import NamedTuple
-
 import numpy as np
 from scipy.linalg import expm
 
-__all__ = ["SampledResponse", "jitter_step_matrices", "jittered_step_response", "growth_per_sample",
+from course.models.timeresp import TimeResponse
+
+__all__ = ["jitter_step_matrices", "jittered_step_response", "growth_per_sample",
            "worst_periodic_growth"]
-
-
-class SampledResponse(NamedTuple):
-    """Arm angle at the sampling instants; unpacks as ``t, theta = response``.
-
-    Attributes
-    ----------
-    t : ndarray
-        Sampling instants ``k T`` [s].
-    theta : ndarray
-        Arm angle at those instants [rad].
-
-    Examples
-    --------
-    >>> t, theta = SampledResponse(np.array([0.0, 0.1]), np.array([0.0, 0.2]))
-    >>> float(theta[-1])
-    0.2
-    """
-
-    t: np.ndarray
-    theta: np.ndarray
 
 
 def _hold(a, K, h):
@@ -120,8 +99,9 @@ def jittered_step_response(a, K, T, fractions, d=0, r=1.0):
 
     Returns
     -------
-    SampledResponse
-        ``t`` (``len(fractions) + 1`` instants from 0) and ``theta``, starting at rest.
+    TimeResponse
+        Unpacks as ``t, y``: the ``len(fractions) + 1`` sampling instants ``k T`` from 0 [s] and the arm
+        angle at them [rad], starting at rest; the angle is also named ``theta``.
 
     Examples
     --------
@@ -136,7 +116,8 @@ def jittered_step_response(a, K, T, fractions, d=0, r=1.0):
         M, N = jitter_step_matrices(a, K, T, f, d)
         z = M @ z + N * r
         theta.append(z[0])
-    return SampledResponse(T * np.arange(fractions.size + 1), np.asarray(theta))
+    theta = np.asarray(theta)
+    return TimeResponse(T * np.arange(fractions.size + 1), theta, signals={"theta": theta})
 
 
 def growth_per_sample(a, K, T, fractions, d=0):

@@ -17,6 +17,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
+from course.models.timeresp import TimeResponse
+
 __all__ = [
     "MOTOR_ANGLE",
     "observability_matrix",
@@ -296,20 +298,21 @@ def simulate_output_feedback(A, B, C, K, L, x0, xhat0, t, A_real=None):
     xhat0 : array_like, n values
         Initial estimate (often zero: the observer does not know where the plant starts).
     t : array_like
-        Time points (s), increasing and evenly spaced (the response starts at ``t[0]``).
+        Time points [s], increasing and evenly spaced (the response starts at ``t[0]``).
 
     Returns
     -------
-    x : numpy.ndarray, shape (len(t), n)
-        Plant state.
-    xhat : numpy.ndarray, shape (len(t), n)
-        Estimate.
+    TimeResponse
+        Unpacks as ``t, y``: the time points [s] and the measured output ``y = C x``; ``x``, shape
+        (len(t), n), is the plant state, ``u``, shape (len(t),), the input ``-K xhat``, and the
+        signal ``xhat``, shape (len(t), n), the estimate.
 
     Examples
     --------
     >>> A, B, C = [[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]]
-    >>> x, xhat = simulate_output_feedback(A, B, C, [1.0, 2.0], [4.0, 4.0], [1.0, 0.0], [0.0, 0.0],
-    ...                                    np.linspace(0.0, 10.0, 101))
+    >>> resp = simulate_output_feedback(A, B, C, [1.0, 2.0], [4.0, 4.0], [1.0, 0.0], [0.0, 0.0],
+    ...                                 np.linspace(0.0, 10.0, 101))
+    >>> x, xhat = resp.x, resp.xhat
     >>> bool(np.abs(x[-1]).max() < 1e-2 and np.abs(x[-1] - xhat[-1]).max() < 1e-4)
     True
     """
@@ -328,7 +331,9 @@ def simulate_output_feedback(A, B, C, K, L, x0, xhat0, t, A_real=None):
         for i in range(1, t.size):
             out[i] = phi @ out[i - 1]
     x, e = out[:, :n], out[:, n:]
-    return x, x - e
+    xhat = x - e
+    return TimeResponse(t, x @ _output_row(C, n)[0], x=x, u=-xhat @ _gain_column(K, n, "K"),
+                        signals={"xhat": xhat})
 
 
 def kalman_gain(A, G, C, QN, RN):

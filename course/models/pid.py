@@ -24,6 +24,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from course.models.timeresp import TimeResponse
+
 __all__ = [
     "PendulumArm",
     "PIDGains",
@@ -544,15 +546,16 @@ def simulate_pid(arm, params, r, seconds, theta0=0.0, tau_d=0.0, t_disturbance=0
 
     Returns
     -------
-    t, theta, u : numpy.ndarray
-        Sample times (s), the angle at each sample (rad) and the torque held from it (N m).
+    TimeResponse
+        Unpacks as ``t, y``: the sample times [s] and the angle at each sample [rad] (also named
+        ``theta``); ``u`` is the torque held from each sample [N m].
 
     Examples
     --------
     >>> arm = PendulumArm(0.05, 0.1, 0.5)
     >>> p = dict(gains_for_poles(arm, 0.5, [-8, -8, -8]).as_dict(), Ts=0.01, u_max=math.inf, Tt=1.0)
-    >>> t, th, u = simulate_pid(arm, p, 0.5, 3.0)
-    >>> round(float(th[-1]), 4), round(float(u[-1]), 4)
+    >>> t, th = resp = simulate_pid(arm, p, 0.5, 3.0)
+    >>> round(float(th[-1]), 4), round(float(resp.u[-1]), 4)
     (0.5, 0.2397)
     """
     Ts = params["Ts"]
@@ -568,4 +571,4 @@ def simulate_pid(arm, params, r, seconds, theta0=0.0, tau_d=0.0, t_disturbance=0
         d = tau_d if t[i] >= t_disturbance - 1e-12 else 0.0
         sol = solve_ivp(lambda _, z: [z[1], arm.rhs(z[0], z[1], u, d)], (0.0, Ts), x, rtol=1e-9, atol=1e-12)
         x = sol.y[:, -1]
-    return t, theta, u_log
+    return TimeResponse(t, theta, u=u_log, signals={"theta": theta})

@@ -148,7 +148,8 @@ def test_root_locus_rows_are_eigenvalues_of_each_plant():
 def test_setpoint_response_matches_python_control_simulation():
     K = NOMINAL.lqr_gains(TABLE_13_1_Q, 1.0)
     t = np.linspace(0.0, 0.3, 301)
-    x, u = NOMINAL.setpoint_response(K, 0.5, t)
+    out = NOMINAL.setpoint_response(K, 0.5, t)
+    x, u = out.x, out.u
     # second method: x' = (A - BK) x + B K x_des, simulated by python-control from rest
     x_des = np.array([0.5, 0.0, 0.5, 0.0])
     sys = ct.ss(NOMINAL.closed_loop_A(K), NOMINAL.B, np.eye(4), 0)
@@ -174,7 +175,7 @@ def test_mass_spring_damper_placement_and_lqr():
     K = msd.lqr_gains(Q, R)
     S = scipy.linalg.solve_continuous_are(msd.A, msd.B, Q, np.array([[R]]))
     np.testing.assert_allclose(K, (msd.B.T @ S).ravel() / R, rtol=1e-8)
-    x, u = msd.initial_response(K, [1.0, 0.0], np.linspace(0, 2, 50))
+    x = msd.initial_response(K, [1.0, 0.0], np.linspace(0, 2, 50)).x
     resp = ct.initial_response(ct.ss(msd.closed_loop_A(K), msd.B, np.eye(2), 0),
                                timepts=np.linspace(0, 2, 50), initial_state=[1.0, 0.0])
     np.testing.assert_allclose(x, resp.states.T, atol=1e-6)

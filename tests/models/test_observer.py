@@ -84,7 +84,8 @@ def test_simulation_matches_an_ode_solver():
     L = ob.ackermann_observer_gain(plant.A, C, [-4.0, -5.0, -6.0, -7.0])
     t = np.linspace(0.0, 3.0, 61)
     x0, xhat0 = np.array([0.1, 0.0, 0.05, 0.0]), np.zeros(4)
-    x, xhat = ob.simulate_output_feedback(plant.A, plant.B, C, K, L, x0, xhat0, t)
+    out = ob.simulate_output_feedback(plant.A, plant.B, C, K, L, x0, xhat0, t)
+    x, xhat = out.x, out.xhat
 
     def rhs(_, z):
         xs, xh = z[:4], z[4:]
@@ -102,7 +103,8 @@ def test_estimate_error_decays_at_the_slowest_observer_pole():
     K = JOINT.lqr_gains(TABLE_13_1_Q, TABLE_13_1_R)
     L = ob.ackermann_observer_gain(A, C, POLES)
     t = np.linspace(0.0, 0.07, 701)
-    x, xhat = ob.simulate_output_feedback(A, B, C, K, L, [0.0, 0.0, 0.0, 0.0], [0.01, 0.0, 0.0, 0.0], t)
+    out = ob.simulate_output_feedback(A, B, C, K, L, [0.0, 0.0, 0.0, 0.0], [0.01, 0.0, 0.0, 0.0], t)
+    x, xhat = out.x, out.xhat
     err = np.linalg.norm(x - xhat, axis=1)
     late = t > 0.04                                                 # the -500 1/s mode has died out
     slope = np.polyfit(t[late], np.log(err[late]), 1)[0]           # the error's measured decay rate (1/s)

@@ -109,7 +109,8 @@ def test_simulator_agrees_with_solve_ivp_under_saturation(scheme):
     p = dict(gains.as_dict(), Ts=0.01, u_max=1.2, Tt=0.05, anti_windup=scheme)
     rec = run(PendulumArmScene(ARM.J, ARM.B, ARM.mgl, max_torque=1.2), PIDController(p, 1.0, 0.01), 2.0,
               dt=5e-4, control_period=20)
-    t, theta, u = pid.simulate_pid(ARM, p, 1.0, 2.0)
+    resp = pid.simulate_pid(ARM, p, 1.0, 2.0)
+    theta, u = resp.theta, resp.u
     assert np.max(np.abs(rec.actual[::20, 0] - theta)) < (2e-2 if scheme == "clamping" else 2e-3)
     assert np.max(np.abs(u)) <= 1.2
 
@@ -121,7 +122,7 @@ def test_chapter_overshoots_simulator_vs_solve_ivp(scheme):
     p = dict(gains.as_dict(), Ts=0.01, u_max=1.2, Tt=0.05, anti_windup=scheme)
     rec = run(PendulumArmScene(ARM.J, ARM.B, ARM.mgl, max_torque=1.2), PIDController(p, 1.0, 0.01), 3.0,
               dt=2e-3, control_period=5)
-    t, theta, _ = pid.simulate_pid(ARM, p, 1.0, 3.0)
+    t, theta = pid.simulate_pid(ARM, p, 1.0, 3.0)
     m_sim = step_metrics(rec.time, rec.actual[:, 0], final_value=1.0)
     m_ivp = step_metrics(t, theta, final_value=1.0)
     assert m_sim.overshoot == pytest.approx(m_ivp.overshoot, abs=0.3)
@@ -133,7 +134,7 @@ def test_anti_windup_cuts_the_overshoot_of_a_saturated_step():
     os = {}
     for scheme in pid.ANTI_WINDUP:
         p = dict(gains.as_dict(), Ts=0.01, u_max=1.2, Tt=0.05, anti_windup=scheme)
-        t, theta, _ = pid.simulate_pid(ARM, p, 1.0, 3.0)
+        t, theta = pid.simulate_pid(ARM, p, 1.0, 3.0)
         os[scheme] = step_metrics(t, theta, final_value=1.0).overshoot
     assert os["none"] > 30 and os["back-calculation"] < 2 and os["clamping"] < 10
 

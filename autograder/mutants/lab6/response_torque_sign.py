@@ -7,5 +7,5 @@ from course.models.flexible_joint import FlexibleJoint
 
 def setpoint_response(params, K, q_des, t):
     plant = FlexibleJoint(**{key: params[key] for key in ("m", "b", "k", "d_q", "d_theta")})
-    x, u = plant.setpoint_response(K, q_des, t)
-    return x, -u
+    out = plant.setpoint_response(K, q_des, t)
+    return out.x, -out.u

@@ -11,6 +11,7 @@ from course.models._linear import _as_gain_row, _closed_loop_matrix, _lqr_row, _
 from course.models.flexible_joint.poles import (sort_poles, two_oscillator_coefficients,  # noqa: F401 (examples)
                                                 two_oscillator_poles)
 from course.models.sources import TABLE_12_1, TABLE_13_1_Q, TABLE_13_1_R  # noqa: F401 (examples)
+from course.models.timeresp import TimeResponse
 
 __all__ = [
     "FlexibleJoint",
@@ -403,36 +404,36 @@ class FlexibleJoint:
         ----------
         K : array_like, 4 gains
         q_des : float
-            Desired position (rad).
+            Desired position [rad].
         t : array_like
-            Time points (s), increasing, starting at 0.
+            Time points [s], increasing, starting at 0.
         plant : FlexibleJoint, optional
             The real plant when it differs from this design model.
 
         Returns
         -------
-        x : numpy.ndarray, shape (len(t), 4)
-            States ``[q, q', theta, theta']``.
-        u : numpy.ndarray, shape (len(t),)
-            Motor torque (Nm).
+        TimeResponse
+            Unpacks as ``t, y``: time [s] and link position ``q`` [rad]; ``x``, shape (len(t), 4),
+            holds the states ``[q, q', theta, theta']`` [rad, rad/s, rad, rad/s], ``u``, shape
+            (len(t),), the motor torque [N m].
 
         Examples
         --------
         >>> joint = FlexibleJoint.table_12_1()
         >>> K = joint.lqr_gains(TABLE_13_1_Q, 1.0)
-        >>> x, u = joint.setpoint_response(K, 1.0, np.linspace(0, 1.0, 201))
-        >>> round(float(x[-1, 0]), 3), abs(round(float(u[-1]), 3))
+        >>> resp = joint.setpoint_response(K, 1.0, np.linspace(0, 1.0, 201))
+        >>> round(float(resp.x[-1, 0]), 3), abs(round(float(resp.u[-1]), 3))
         (1.0, 0.0)
         """
         plant = self if plant is None else plant
         K = _as_gain_row(K, 4)
-        t = np.asarray(t, dtype=float)
+        t = np.asarray(t, dtype=float).reshape(-1)
         x_des = np.array([q_des, 0.0, q_des, 0.0])
         e0 = -x_des  # error x - x_des starts at -x_des; the error obeys the closed-loop dynamics
         errors = _propagate(plant.closed_loop_A(K), e0, t)
         x = errors + x_des
         u = -errors @ K
-        return x, u
+        return TimeResponse(t, x[:, 0], x=x, u=u)
 
     def root_locus(self, K, parameter, values):
         """Closed-loop poles as one plant parameter sweeps ``values``, the gains held at ``K``.

@@ -8,6 +8,7 @@ import numpy as np
 
 from course.models._linear import _as_gain_row, _closed_loop_matrix, _lqr_row, _propagate, _riccati
 from course.models.flexible_joint.poles import sort_poles
+from course.models.timeresp import TimeResponse
 
 __all__ = [
     "MassSpringDamper",
@@ -209,21 +210,23 @@ class MassSpringDamper:
         ----------
         K : array_like, 2 gains
         x0 : array_like, 2 values
-            Initial position (m) and velocity (m/s).
+            Initial position [m] and velocity [m/s].
         t : array_like
-            Time points (s), increasing.
+            Time points [s], increasing.
 
         Returns
         -------
-        x : numpy.ndarray, shape (len(t), 2)
-        u : numpy.ndarray, shape (len(t),)
+        TimeResponse
+            Unpacks as ``t, y``: time [s] and position [m]; ``x``, shape (len(t), 2), holds position
+            [m] and velocity [m/s], ``u``, shape (len(t),), the force [N].
 
         Examples
         --------
-        >>> x, u = MassSpringDamper().initial_response([2.0, 0.0], [1.0, 0.0], [0.0, 1.0])
-        >>> x.shape, float(u[0])
+        >>> resp = MassSpringDamper().initial_response([2.0, 0.0], [1.0, 0.0], [0.0, 1.0])
+        >>> resp.x.shape, float(resp.u[0])
         ((2, 2), -2.0)
         """
         K = _as_gain_row(K, 2)
+        t = np.asarray(t, dtype=float).reshape(-1)
         x = _propagate(self.closed_loop_A(K), np.asarray(x0, dtype=float), t)
-        return x, -x @ K
+        return TimeResponse(t, x[:, 0], x=x, u=-x @ K)

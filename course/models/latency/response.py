@@ -6,6 +6,7 @@ import numpy as np
 import control as ct
 
 from course.models.latency.roots import _check_loop
+from course.models.timeresp import TimeResponse
 
 __all__ = [
     "delayed_step_response",
@@ -37,10 +38,9 @@ def delayed_step_response(a, K, t0, t_end, dt=0.01, r=1.0):
 
     Returns
     -------
-    t : ndarray
-        Times [s].
-    x : ndarray
-        Arm angle [rad].
+    TimeResponse
+        Unpacks as ``t, y``: times [s] and arm angle [rad]; ``x`` holds the states (angle [rad],
+        rate [rad/s]) as columns.
 
     Examples
     --------
@@ -80,7 +80,7 @@ def delayed_step_response(a, K, t0, t_end, dt=0.01, r=1.0):
         k4x, k4v = vi + dt * k3v, accel(ti + dt, xi + dt * k3x, vi + dt * k3v, left=True)
         x[i + 1] = xi + dt / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x)
         v[i + 1] = vi + dt / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v)
-    return t, x
+    return TimeResponse(t, x, x=np.column_stack([x, v]))
 
 
 def open_loop(a, K):

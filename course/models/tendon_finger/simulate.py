@@ -6,7 +6,6 @@
 from __future__ import annotations
 
 import dataclasses
-import types
 
 import numpy as np
 import scipy.integrate
@@ -14,6 +13,7 @@ import scipy.integrate
 from course.models.tendon_finger.control import FingerController, force_gains_for_bandwidth  # noqa: F401 (examples)
 from course.models.tendon_finger.plant import CONTROL_DELAY, default_finger  # noqa: F401 (examples)
 from course.models.tendon_finger.two_time_scale import closed_loop_matrix
+from course.models.timeresp import TimeResponse
 
 __all__ = [
     "simulate",
@@ -48,7 +48,7 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
     ----------
     ctrl : FingerController
     t_final : float
-        Duration, s.
+        Duration [s].
     reference : callable
         ``reference(t)``: desired joint positions (``mode="position"``) or tendon forces
         (``mode="force"``).
@@ -67,9 +67,13 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
 
     Returns
     -------
-    types.SimpleNamespace
-        ``t``, ``x`` (rows are states), ``theta``, ``q``, ``theta_dot``, ``q_dot``, ``tau`` (applied
-        torques), ``force`` (tendon forces), ``reference``.
+    TimeResponse
+        Unpacks as ``t, y``: the time points [s] and the tracked output, the joint positions ``q``
+        [rad] (``mode="position"``) or the tendon forces [N] (``mode="force"``), one column each.
+        ``x`` holds the states ``[theta, q, theta', q']`` as rows, ``u`` the applied motor torques
+        [N m]; the named signals are ``theta`` (motor angles [rad]), ``q`` (joint angles [rad]),
+        ``theta_dot`` and ``q_dot`` [rad/s], ``tau`` (the applied torques again, [N m]), ``force``
+        (tendon forces [N]) and ``reference`` (the reference at each time point).
 
     Examples
     --------
@@ -114,8 +118,9 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
     refs = np.array([np.atleast_1d(reference(t)) for t in ts])
     theta, q = xs[:, :m], xs[:, m:m + n]
     force = np.array([fg.tendon_force(a, b) for a, b in zip(theta, q)])
-    return types.SimpleNamespace(t=ts, x=xs, theta=theta, q=q, theta_dot=xs[:, m + n:2 * m + n],
-                                 q_dot=xs[:, 2 * m + n:], tau=taus, force=force, reference=refs)
+    return TimeResponse(ts, q if mode == "position" else force, x=xs, u=taus,
+                        signals={"theta": theta, "q": q, "theta_dot": xs[:, m + n:2 * m + n],
+                                 "q_dot": xs[:, 2 * m + n:], "tau": taus, "force": force, "reference": refs})
 
 
 def frequency_response(ctrl, omega, delay=0.0):

@@ -17,7 +17,8 @@ def matrices(params):
 
 
 def response(params, K, q_des, t):
-    return _plant(params).setpoint_response(K, q_des, t)
+    out = _plant(params).setpoint_response(K, q_des, t)
+    return out.x, out.u                      # what the student's function returns: the pair (x, u)
 
 
 def run(check, ns, student_id="ana"):
