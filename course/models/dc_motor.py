@@ -109,14 +109,14 @@ class DCMotor:
     R : float
         Armature resistance, ohm (> 0).
     L : float
-        Armature inductance, H (>= 0; 0 means the electrical dynamics are ignored).
+        Armature inductance [H] (>= 0; 0 means the electrical dynamics are ignored).
     Kt : float
-        Torque constant, N m/A (> 0).
+        Torque constant [N m/A] (> 0).
     J : float
-        Inertia on the motor shaft, kg m^2 (> 0): rotor plus anything reflected onto it
+        Inertia on the motor shaft [kg m^2] (> 0): rotor plus anything reflected onto it
         (see :func:`course.models.gearbox.reflected_inertia`).
     B : float
-        Viscous friction on the motor shaft, N m s/rad (>= 0).
+        Viscous friction on the motor shaft [N m s/rad] (>= 0).
     Kb : float, optional
         Back-emf constant, V s/rad. Defaults to ``Kt``, which is what energy conservation
         requires in SI units; pass it only to study a motor whose constants disagree.
@@ -162,7 +162,7 @@ class DCMotor:
         Returns
         -------
         control.TransferFunction
-            ``Kt / ((L s + R)(J s + B) + Kt Kb)`` in (rad/s)/V.
+            ``Kt / ((L s + R)(J s + B) + Kt Kb)`` [(rad/s)/V].
 
         Examples
         --------
@@ -196,17 +196,17 @@ class DCMotor:
 
     # -- steady state --------------------------------------------------------------------------
     def stall_current(self, V):
-        """Return the current drawn with the rotor held still, ``V / R`` (A).
+        """Return the current drawn with the rotor held still, ``V / R`` [A].
 
         Parameters
         ----------
         V : float or array_like
-            Armature voltage, V.
+            Armature voltage [V].
 
         Returns
         -------
         float or ndarray
-            Stall current, A.
+            Stall current [A].
 
         Examples
         --------
@@ -216,12 +216,12 @@ class DCMotor:
         return _scaled(V, 1.0 / self.R)
 
     def stall_torque(self, V):
-        """Return the torque with the rotor held still at supply voltage ``V``: ``Kt V / R`` (N m).
+        """Return the torque with the rotor held still at supply voltage ``V``: ``Kt V / R`` [N m].
 
         Parameters
         ----------
         V : float or array_like
-            Armature voltage, V.
+            Armature voltage [V].
 
         Returns
         -------
@@ -236,7 +236,7 @@ class DCMotor:
         return self.Kt * self.stall_current(V)
 
     def no_load_speed(self, V):
-        """Return the steady speed with no external load at voltage ``V`` (rad/s).
+        """Return the steady speed with no external load at voltage ``V`` [rad/s].
 
         The rotor's own viscous friction is the only load: ``Kt V / (R B + Kt Kb)``, which is
         ``V / Kb`` for a frictionless rotor.
@@ -244,12 +244,12 @@ class DCMotor:
         Parameters
         ----------
         V : float or array_like
-            Armature voltage, V.
+            Armature voltage [V].
 
         Returns
         -------
         float or ndarray
-            Speed, rad/s.
+            Speed [rad/s].
 
         Examples
         --------
@@ -268,14 +268,14 @@ class DCMotor:
         Parameters
         ----------
         V : float
-            Armature voltage, V.
+            Armature voltage [V].
         omega : float or array_like
-            Shaft speed, rad/s.
+            Shaft speed [rad/s].
 
         Returns
         -------
         float or ndarray
-            Torque available to the load, N m (negative beyond the no-load speed: the load
+            Torque available to the load [N m] (negative beyond the no-load speed: the load
             would have to drive the motor).
 
         Examples
@@ -289,7 +289,7 @@ class DCMotor:
         return tau if np.ndim(omega) else float(tau)
 
     def max_mechanical_power(self, V):
-        """Return the largest steady shaft power at voltage ``V`` (W), reached at half the no-load speed.
+        """Return the largest steady shaft power at voltage ``V`` [W], reached at half the no-load speed.
 
         The delivered power ``tau(omega) omega`` is a downward parabola along the
         torque-speed line, so its peak is stall torque times no-load speed over four.
@@ -297,12 +297,12 @@ class DCMotor:
         Parameters
         ----------
         V : float
-            Armature voltage, V.
+            Armature voltage [V].
 
         Returns
         -------
         float
-            Peak mechanical power, W.
+            Peak mechanical power [W].
 
         Examples
         --------
@@ -315,7 +315,7 @@ class DCMotor:
     # -- time constants ------------------------------------------------------------------------
     @property
     def electrical_time_constant(self):
-        """``L / R`` (s): how fast the current settles with the rotor held still.
+        """``L / R`` [s]: how fast the current settles with the rotor held still.
 
         Examples
         --------
@@ -326,7 +326,7 @@ class DCMotor:
 
     @property
     def mechanical_time_constant(self):
-        """``J R / (Kt Kb + R B)`` (s): the speed's time constant when inductance is ignored.
+        """``J R / (Kt Kb + R B)`` [s]: the speed's time constant when inductance is ignored.
 
         Examples
         --------

@@ -45,13 +45,13 @@ class StepMetrics:
     Attributes
     ----------
     rise_time : float
-        Time from 10 % to 90 % of the final value, in seconds.
+        Time from 10 % to 90 % of the final value [s].
     overshoot : float
         Peak above the final value, in percent of the final value (0 when the response never exceeds it).
     settling_time : float
-        Time after which the response stays within 2 % of the final value, in seconds.
+        Time after which the response stays within 2 % of the final value [s].
     peak_time : float
-        Time of the largest value, in seconds.
+        Time of the largest value [s].
     final_value : float
         The steady-state value the other metrics refer to.
 
@@ -96,7 +96,7 @@ def _crossing_time(t, y, level):
 
 
 def step_metrics(t, y, final_value=None, band=0.02):
-    """Measure rise time (10-90 %), overshoot (%) and settling time from a sampled step response.
+    """Measure rise time (10-90 %), overshoot [%] and settling time from a sampled step response.
 
     Parameters
     ----------
@@ -214,11 +214,11 @@ class DirectDriveArm:
     Parameters
     ----------
     A : float
-        Amplifier gain, torque per radian of position error (N m/rad), > 0.
+        Amplifier gain, torque per radian of position error [N m/rad], > 0.
     J : float
-        Armature inertia (kg m^2), > 0.
+        Armature inertia [kg m^2], > 0.
     B : float
-        Viscous damping (N m s/rad), >= 0.
+        Viscous damping [N m s/rad], >= 0.
 
     Examples
     --------
@@ -275,12 +275,12 @@ class DirectDriveArm:
 
     @property
     def a(self):
-        """Damping per unit inertia ``B/J`` (1/s)."""
+        """Damping per unit inertia ``B/J`` [1/s]."""
         return self.B / self.J
 
     @property
     def natural_frequency(self):
-        """Undamped natural frequency ``sqrt(K)`` (rad/s)."""
+        """Undamped natural frequency ``sqrt(K)`` [rad/s]."""
         return math.sqrt(self.K)
 
     @property
@@ -372,7 +372,7 @@ class DirectDriveArm:
         return "underdamped" if zeta < 1.0 else "overdamped"
 
     def _slowest_decay(self):
-        """Decay rate (1/s) of the slowest closed-loop mode, from the roots of s^2 + a s + K."""
+        """Decay rate [1/s] of the slowest closed-loop mode, from the roots of s^2 + a s + K."""
         sigma, q = self.a / 2.0, self.K - (self.a / 2.0) ** 2
         if q >= 0:
             return sigma
@@ -434,7 +434,7 @@ class DirectDriveArm:
         return TimeResponse(t, y)
 
     def step_metrics(self, n=20001):
-        """Measure rise time (10-90 %), overshoot (%) and 2 % settling time on the sampled step response.
+        """Measure rise time (10-90 %), overshoot [%] and 2 % settling time on the sampled step response.
 
         The response comes from :meth:`step_response` on ``n`` samples; the final value is the
         loop's DC gain (1: the integrator in ``G`` removes the steady-state error).
@@ -471,7 +471,7 @@ class DirectDriveArm:
         Returns
         -------
         float
-            Amplifier gain (N m/rad).
+            Amplifier gain [N m/rad].
 
         Examples
         --------

@@ -54,7 +54,7 @@ class Margins(NamedTuple):
     gain_crossover : float
         Frequency where ``|L| = 1``, at which the phase margin is read (rad/s; ``nan`` if none).
     delay_margin : float
-        Smallest extra delay that puts the Nyquist curve through -1: ``PM/w_c`` over all crossovers (s).
+        Smallest extra delay that puts the Nyquist curve through -1: ``PM/w_c`` over all crossovers [s].
 
     Examples
     --------

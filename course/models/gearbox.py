@@ -61,21 +61,21 @@ def eta_from_reduction(n):
 
 
 def reflected_inertia(J_motor, J_load, eta):
-    """Return the inertia the motor feels: ``J_M + eta**2 J_L`` (kg m^2).
+    """Return the inertia the motor feels: ``J_M + eta**2 J_L`` [kg m^2].
 
     Parameters
     ----------
     J_motor : float or array_like
-        Rotor inertia (plus anything rigidly on the motor shaft), kg m^2.
+        Rotor inertia (plus anything rigidly on the motor shaft) [kg m^2].
     J_load : float or array_like
-        Load inertia on the output shaft, kg m^2.
+        Load inertia on the output shaft [kg m^2].
     eta : float or array_like
         Ratio, ``theta_L = eta theta_M`` (< 1 for a reduction).
 
     Returns
     -------
     float or ndarray
-        Effective inertia on the motor shaft, kg m^2.
+        Effective inertia on the motor shaft [kg m^2].
 
     Examples
     --------
@@ -87,21 +87,21 @@ def reflected_inertia(J_motor, J_load, eta):
 
 
 def reflected_damping(B_motor, B_load, eta):
-    """Return the viscous damping the motor feels: ``B_M + eta**2 B_L`` (N m s/rad).
+    """Return the viscous damping the motor feels: ``B_M + eta**2 B_L`` [N m s/rad].
 
     Parameters
     ----------
     B_motor : float or array_like
-        Viscous friction on the motor shaft, N m s/rad.
+        Viscous friction on the motor shaft [N m s/rad].
     B_load : float or array_like
-        Viscous friction on the output shaft, N m s/rad.
+        Viscous friction on the output shaft [N m s/rad].
     eta : float or array_like
         Ratio, ``theta_L = eta theta_M``.
 
     Returns
     -------
     float or ndarray
-        Effective damping on the motor shaft, N m s/rad.
+        Effective damping on the motor shaft [N m s/rad].
 
     Examples
     --------
@@ -118,14 +118,14 @@ def backdrive_inertia(J_motor, J_load, eta):
     Parameters
     ----------
     J_motor, J_load : float or array_like
-        Rotor and load inertias, kg m^2.
+        Rotor and load inertias [kg m^2].
     eta : float or array_like
         Ratio, ``theta_L = eta theta_M``.
 
     Returns
     -------
     float or ndarray
-        Effective inertia on the output shaft, kg m^2.
+        Effective inertia on the output shaft [kg m^2].
 
     Examples
     --------
@@ -137,19 +137,19 @@ def backdrive_inertia(J_motor, J_load, eta):
 
 
 def backdrive_damping(B_motor, B_load, eta):
-    """Return the damping felt on the output shaft: ``B_L + B_M / eta**2`` (N m s/rad).
+    """Return the damping felt on the output shaft: ``B_L + B_M / eta**2`` [N m s/rad].
 
     Parameters
     ----------
     B_motor, B_load : float or array_like
-        Viscous friction on the motor and output shafts, N m s/rad.
+        Viscous friction on the motor and output shafts [N m s/rad].
     eta : float or array_like
         Ratio, ``theta_L = eta theta_M``.
 
     Returns
     -------
     float or ndarray
-        Effective damping on the output shaft, N m s/rad.
+        Effective damping on the output shaft [N m s/rad].
 
     Examples
     --------
@@ -166,14 +166,14 @@ def output_torque(tau_in, eta):
     Parameters
     ----------
     tau_in : float or array_like
-        Input (motor-side) torque, N m.
+        Input (motor-side) torque [N m].
     eta : float or array_like
         Ratio, ``theta_L = eta theta_M``.
 
     Returns
     -------
     float or ndarray
-        Output torque, N m (a lossless box conserves power, so torque scales as ``1/eta``).
+        Output torque [N m] (a lossless box conserves power, so torque scales as ``1/eta``).
 
     Examples
     --------
@@ -185,19 +185,19 @@ def output_torque(tau_in, eta):
 
 
 def output_speed(omega_in, eta):
-    """Return the output shaft speed for an input speed ``omega_in``: ``eta * omega_in`` (rad/s).
+    """Return the output shaft speed for an input speed ``omega_in``: ``eta * omega_in`` [rad/s].
 
     Parameters
     ----------
     omega_in : float or array_like
-        Input (motor) speed, rad/s.
+        Input (motor) speed [rad/s].
     eta : float or array_like
         Ratio, ``theta_L = eta theta_M``.
 
     Returns
     -------
     float or ndarray
-        Output speed, rad/s.
+        Output speed [rad/s].
 
     Examples
     --------
@@ -209,19 +209,19 @@ def output_speed(omega_in, eta):
 
 
 def load_torque_at_motor(tau_load, eta):
-    """Return a torque on the output shaft as the motor feels it: ``eta * tau_load`` (N m).
+    """Return a torque on the output shaft as the motor feels it: ``eta * tau_load`` [N m].
 
     Parameters
     ----------
     tau_load : float or array_like
-        Torque acting on the output shaft, N m.
+        Torque acting on the output shaft [N m].
     eta : float or array_like
         Ratio, ``theta_L = eta theta_M``.
 
     Returns
     -------
     float or ndarray
-        The equivalent torque on the motor shaft, N m.
+        The equivalent torque on the motor shaft [N m].
 
     Examples
     --------
@@ -241,16 +241,16 @@ def load_acceleration(tau_motor, J_motor, J_load, eta):
     Parameters
     ----------
     tau_motor : float or array_like
-        Torque on the motor shaft, N m.
+        Torque on the motor shaft [N m].
     J_motor, J_load : float or array_like
-        Rotor and load inertias, kg m^2.
+        Rotor and load inertias [kg m^2].
     eta : float or array_like
         Ratio, ``theta_L = eta theta_M``.
 
     Returns
     -------
     float or ndarray
-        Load acceleration, rad/s^2.
+        Load acceleration [rad/s^2].
 
     Examples
     --------
@@ -272,9 +272,9 @@ def optimal_ratio(J_motor, J_load):
     Parameters
     ----------
     J_motor : float
-        Rotor inertia, kg m^2 (> 0).
+        Rotor inertia [kg m^2] (> 0).
     J_load : float
-        Load inertia, kg m^2 (> 0).
+        Load inertia [kg m^2] (> 0).
 
     Returns
     -------

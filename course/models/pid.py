@@ -50,11 +50,11 @@ class PendulumArm:
     Parameters
     ----------
     J : float
-        Inertia about the axis, rotor and load (kg m^2), > 0.
+        Inertia about the axis, rotor and load [kg m^2], > 0.
     B : float
-        Viscous damping (N m s/rad), >= 0.
+        Viscous damping [N m s/rad], >= 0.
     mgl : float
-        Weight of the load times the distance of its centre of mass from the axis (N m), >= 0;
+        Weight of the load times the distance of its centre of mass from the axis [N m], >= 0;
         ``theta = 0`` hangs straight down.
 
     Examples
@@ -82,7 +82,7 @@ class PendulumArm:
         Parameters
         ----------
         theta : float or array_like
-            Angle from hanging down (rad).
+            Angle from hanging down [rad].
 
         Returns
         -------
@@ -102,9 +102,9 @@ class PendulumArm:
         Parameters
         ----------
         r : float
-            Angle (rad).
+            Angle [rad].
         tau_d : float, optional
-            Constant disturbance torque (N m), positive in the direction of increasing angle.
+            Constant disturbance torque [N m], positive in the direction of increasing angle.
 
         Returns
         -------
@@ -119,12 +119,12 @@ class PendulumArm:
         return float(self.mgl * math.sin(r) - tau_d)
 
     def stiffness(self, r):
-        """Return the linearised gravity stiffness ``k = mgl cos r`` at the operating angle ``r`` (N m/rad).
+        """Return the linearised gravity stiffness ``k = mgl cos r`` at the operating angle ``r`` [N m/rad].
 
         Parameters
         ----------
         r : float
-            Operating angle (rad); above the horizontal (``|r| > pi/2``) ``k`` is negative.
+            Operating angle [rad]; above the horizontal (``|r| > pi/2``) ``k`` is negative.
 
         Returns
         -------
@@ -143,7 +143,7 @@ class PendulumArm:
         Parameters
         ----------
         r : float
-            Operating angle (rad).
+            Operating angle [rad].
 
         Returns
         -------
@@ -157,16 +157,16 @@ class PendulumArm:
         return control.tf([1.0], [self.J, self.B, self.stiffness(r)])
 
     def rhs(self, theta, omega, u, tau_d=0.0):
-        """Return the angular acceleration of the nonlinear arm (rad/s^2).
+        """Return the angular acceleration of the nonlinear arm [rad/s^2].
 
         Parameters
         ----------
         theta, omega : float
-            Angle (rad) and rate (rad/s).
+            Angle [rad] and rate [rad/s].
         u : float
-            Motor torque after the limit (N m).
+            Motor torque after the limit [N m].
         tau_d : float, optional
-            Disturbance torque (N m).
+            Disturbance torque [N m].
 
         Returns
         -------
@@ -187,13 +187,13 @@ class PIDGains:
     Parameters
     ----------
     Kp : float
-        Proportional gain (N m/rad).
+        Proportional gain [N m/rad].
     Ki : float
         Integral gain (N m/(rad s)).
     Kd : float
-        Derivative gain (N m s/rad).
+        Derivative gain [N m s/rad].
     Tf : float, optional
-        Time constant of the derivative's first-order filter (s); 0 for an unfiltered derivative.
+        Time constant of the derivative's first-order filter [s]; 0 for an unfiltered derivative.
 
     Examples
     --------
@@ -220,11 +220,11 @@ class PIDGains:
         Parameters
         ----------
         K : float
-            Controller gain (N m/rad).
+            Controller gain [N m/rad].
         Ti : float
-            Integral (reset) time (s), > 0.
+            Integral (reset) time [s], > 0.
         Td : float
-            Derivative time (s), >= 0.
+            Derivative time [s], >= 0.
         N : float, optional
             Derivative filter ratio: the filter time constant is ``Td / N``; None for no filter.
 
@@ -310,7 +310,7 @@ def characteristic_polynomial(arm, r, gains):
     ----------
     arm : PendulumArm
     r : float
-        Operating angle (rad).
+        Operating angle [rad].
     gains : PIDGains
 
     Returns
@@ -336,13 +336,13 @@ def closed_loop_poles(arm, r, gains):
     ----------
     arm : PendulumArm
     r : float
-        Operating angle (rad).
+        Operating angle [rad].
     gains : PIDGains
 
     Returns
     -------
     numpy.ndarray, complex
-        The roots of :func:`characteristic_polynomial` (rad/s), ordered by decreasing real part.
+        The roots of :func:`characteristic_polynomial` [rad/s], ordered by decreasing real part.
 
     Examples
     --------
@@ -366,9 +366,9 @@ def gains_for_poles(arm, r, poles):
     ----------
     arm : PendulumArm
     r : float
-        Operating angle (rad).
+        Operating angle [rad].
     poles : sequence of complex
-        Three or four poles (complex ones in conjugate pairs), rad/s.
+        Three or four poles (complex ones in conjugate pairs) [rad/s].
 
     Returns
     -------
@@ -409,11 +409,11 @@ def p_steady_state_error(arm, r, Kp, tau_d=0.0):
     ----------
     arm : PendulumArm
     r : float
-        Reference angle (rad), with ``|r| < pi``.
+        Reference angle [rad], with ``|r| < pi``.
     Kp : float
-        Proportional gain (N m/rad), above ``mgl`` so the rest point is unique near ``r``.
+        Proportional gain [N m/rad], above ``mgl`` so the rest point is unique near ``r``.
     tau_d : float, optional
-        Disturbance torque (N m).
+        Disturbance torque [N m].
 
     Returns
     -------
@@ -445,11 +445,11 @@ def linear_p_steady_state_error(arm, r, Kp, tau_d=0.0):
     ----------
     arm : PendulumArm
     r : float
-        Reference angle (rad).
+        Reference angle [rad].
     Kp : float
-        Proportional gain (N m/rad).
+        Proportional gain [N m/rad].
     tau_d : float, optional
-        Disturbance torque (N m).
+        Disturbance torque [N m].
 
     Returns
     -------
@@ -484,12 +484,12 @@ def pid_step(params, state, r, y):
     state : tuple or None
         ``(I, D, y_prev)`` returned by the previous call; None on the first call.
     r, y : float
-        Reference and measured angle (rad).
+        Reference and measured angle [rad].
 
     Returns
     -------
     u : float
-        Motor torque for this period (N m), within the limit.
+        Motor torque for this period [N m], within the limit.
     state : tuple of float
         ``(I, D, y)`` for the next call.
 
@@ -532,15 +532,15 @@ def simulate_pid(arm, params, r, seconds, theta0=0.0, tau_d=0.0, t_disturbance=0
     params : dict
         As for :func:`pid_step` (``Ts`` is the control period).
     r : float
-        Reference angle (rad), held from ``t = 0``.
+        Reference angle [rad], held from ``t = 0``.
     seconds : float
-        Duration (s).
+        Duration [s].
     theta0 : float, optional
-        Initial angle (rad), at rest.
+        Initial angle [rad], at rest.
     tau_d : float, optional
-        Disturbance torque (N m), acting from ``t_disturbance`` on.
+        Disturbance torque [N m], acting from ``t_disturbance`` on.
     t_disturbance : float, optional
-        When the disturbance starts (s).
+        When the disturbance starts [s].
     step : callable, optional
         The controller step, ``step(params, state, r, y) -> (u, state)``.
 

@@ -27,22 +27,22 @@ __all__ = [
 ]
 
 # -- geometry and masses ---------------------------------------------------------------
-L_ARM1 = L_ARM2 = 0.5          #: link lengths, m
-M_ARM1 = M_ARM2 = 0.2          #: point masses at elbow and hand, kg
-SHOULDER_Y = 0.18              #: shoulders at (0, +-SHOULDER_Y), m
-R_TACTILE = 0.08               #: radius of the tactile hand, m
-M_EYE = 0.05                   #: eye mass, kg
-L_EYE = 0.04                   #: eye lever, m
-I_EYE = M_EYE * L_EYE**2       #: eye inertia about its pan axis, kg m^2
-BASELINE = 0.08                #: eyes at (0, +-BASELINE), half the distance between them, m
-EYE_LIMIT = math.pi / 2        #: eye pan limit, rad
+L_ARM1 = L_ARM2 = 0.5          #: link lengths [m]
+M_ARM1 = M_ARM2 = 0.2          #: point masses at elbow and hand [kg]
+SHOULDER_Y = 0.18              #: shoulders at (0, +-SHOULDER_Y) [m]
+R_TACTILE = 0.08               #: radius of the tactile hand [m]
+M_EYE = 0.05                   #: eye mass [kg]
+L_EYE = 0.04                   #: eye lever [m]
+I_EYE = M_EYE * L_EYE**2       #: eye inertia about its pan axis [kg m^2]
+BASELINE = 0.08                #: eyes at (0, +-BASELINE), half the distance between them [m]
+EYE_LIMIT = math.pi / 2        #: eye pan limit [rad]
 FOCAL_LENGTH = 64.0            #: pixels
 NPIXELS = 128                  #: pixels across the 1-D image
-R_BASE = 0.16                  #: body radius, m
-R_BALL = 0.20                  #: ball radius, m
-M_BALL = 0.5                   #: ball mass, kg
-WORLD = (-2.0, 2.0, -2.0, 2.0)  #: world x and y range, m
-DT = 0.001                     #: simulation step of the original simulator, s
+R_BASE = 0.16                  #: body radius [m]
+R_BALL = 0.20                  #: ball radius [m]
+M_BALL = 0.5                   #: ball mass [kg]
+WORLD = (-2.0, 2.0, -2.0, 2.0)  #: world x and y range [m]
+DT = 0.001                     #: simulation step of the original simulator [s]
 
 #: The arm as a two-link model (both arms are the same).
 ARM = TwoLinkArm(L_ARM1, L_ARM2, M_ARM1, M_ARM2)
@@ -68,7 +68,7 @@ def pd_torque(kp, kd, theta_ref, theta, theta_dot):
     Parameters
     ----------
     kp, kd, theta_ref, theta, theta_dot : float or array_like
-        Gains (N m/rad, N m s/rad), reference (rad), angle (rad) and rate (rad/s).
+        Gains [N m/rad, N m s/rad], reference [rad], angle [rad] and rate [rad/s].
 
     Returns
     -------
@@ -97,7 +97,7 @@ def shoulder_position(arm):
     Returns
     -------
     tuple of float
-        ``(x, y)`` = ``(0, +SHOULDER_Y)`` for the left arm, ``(0, -SHOULDER_Y)`` for the right, m.
+        ``(x, y)`` = ``(0, +SHOULDER_Y)`` for the left arm, ``(0, -SHOULDER_Y)`` for the right [m].
 
     Examples
     --------
@@ -118,7 +118,7 @@ def eye_position(eye):
     Returns
     -------
     tuple of float
-        ``(x, y)`` = ``(0, +BASELINE)`` for the left eye, ``(0, -BASELINE)`` for the right, m.
+        ``(x, y)`` = ``(0, +BASELINE)`` for the left eye, ``(0, -BASELINE)`` for the right [m].
 
     Examples
     --------
@@ -173,16 +173,16 @@ def motor_torque_limits(torques, speeds, stall_torque=STALL_TORQUE, no_load_spee
     Parameters
     ----------
     torques : sequence of float
-        Commanded torques, N m.
+        Commanded torques [N m].
     speeds : sequence of float
-        Joint speeds, rad/s.
+        Joint speeds [rad/s].
     stall_torque, no_load_speed : sequence of float, optional
         Each motor's line, N m and rad/s (Roger's six motors by default).
 
     Returns
     -------
     list of float
-        The torques the motors produce, N m.
+        The torques the motors produce [N m].
 
     Examples
     --------
@@ -207,7 +207,7 @@ def torque_limiter(stall_torque=STALL_TORQUE, no_load_speed=NO_LOAD_SPEED):
     Returns
     -------
     callable
-        ``limits(torques, speeds) -> list of float``, N m.
+        ``limits(torques, speeds) -> list of float`` [N m].
 
     Examples
     --------
@@ -237,16 +237,16 @@ def motor_torque_limit(tau, omega, stall_torque, no_load_speed):
     Parameters
     ----------
     tau : float
-        Commanded torque, N m.
+        Commanded torque [N m].
     omega : float
-        Joint speed, rad/s.
+        Joint speed [rad/s].
     stall_torque, no_load_speed : float
         The motor's line: N m and rad/s.
 
     Returns
     -------
     float
-        The torque the motor produces, N m.
+        The torque the motor produces [N m].
 
     Examples
     --------
@@ -271,13 +271,13 @@ def pinhole_interval(eye_xy, eye_theta, centre, radius):
     Parameters
     ----------
     eye_xy : tuple of float
-        Eye position, m.
+        Eye position [m].
     eye_theta : float
-        Eye pan angle (direction of the optical axis in the world), rad.
+        Eye pan angle (direction of the optical axis in the world) [rad].
     centre : tuple of float
-        Circle centre, m.
+        Circle centre [m].
     radius : float
-        Circle radius, m.
+        Circle radius [m].
 
     Returns
     -------
@@ -313,9 +313,9 @@ def eye_image(eye_xy, eye_theta, circles):
     Parameters
     ----------
     eye_xy : tuple of float
-        Eye position, m.
+        Eye position [m].
     eye_theta : float
-        Eye pan angle, rad.
+        Eye pan angle [rad].
     circles : sequence of (label, (x, y), radius)
         Labelled circles (``BALL``, ``HAND``...).
 
@@ -394,7 +394,7 @@ def pixel_to_angle(u):
 
 
 def image_angle_error(image):
-    """Return the angle (rad) of the ball from the image centre, or None if no ball is seen.
+    """Return the angle [rad] of the ball from the image centre, or None if no ball is seen.
 
     Positive means the ball is counter-clockwise of the optical axis, so adding it to
     the eye angle gives the eye setpoint that centres the ball. Off the axis the image
@@ -427,7 +427,7 @@ def triangulate(gamma_left, gamma_right, baseline=BASELINE):
     Parameters
     ----------
     gamma_left, gamma_right : float
-        World bearings (rad) of the point from the left eye at ``(0, b)`` and the right
+        World bearings [rad] of the point from the left eye at ``(0, b)`` and the right
         eye at ``(0, -b)``.
     baseline : float, optional
         Half the distance between the eyes, ``b``, in m.
@@ -466,7 +466,7 @@ def triangulation_jacobian(gamma_left, gamma_right, baseline=BASELINE):
     Parameters
     ----------
     gamma_left, gamma_right : float
-        World bearings (rad) of the point from the left and the right eye.
+        World bearings [rad] of the point from the left and the right eye.
     baseline : float, optional
         Half the distance between the eyes, ``b``, in m.
 
@@ -511,9 +511,9 @@ def triangulation_covariance(x, y, sigma, baseline=BASELINE):
     Parameters
     ----------
     x, y : float
-        The true point in the body frame, m.
+        The true point in the body frame [m].
     sigma : float
-        Standard deviation of each eye's bearing error, rad.
+        Standard deviation of each eye's bearing error [rad].
     baseline : float, optional
         Half the distance between the eyes, ``b``, in m.
 
@@ -543,7 +543,7 @@ def choose_arm(x, y):
     Parameters
     ----------
     x, y : float
-        The point in the body frame, m (only ``y`` matters: the shoulders sit at ``(0, +-SHOULDER_Y)``).
+        The point in the body frame [m] (only ``y`` matters: the shoulders sit at ``(0, +-SHOULDER_Y)``).
 
     Returns
     -------
@@ -564,7 +564,7 @@ def reach_angles(x, y, arm, elbow=None):
     Parameters
     ----------
     x, y : float
-        Target in the body frame, m.
+        Target in the body frame [m].
     arm : {"left", "right"}
         Which arm.
     elbow : {"down", "up"}, optional

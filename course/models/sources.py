@@ -23,7 +23,7 @@ __all__ = [
 ]
 
 
-#: Plant parameters of the thesis's Table 12.1 (SI units: kg m^2, Nm/rad, Nm s/rad).
+#: Plant parameters of the thesis's Table 12.1 (SI units: kg m^2, N m/rad, N m s/rad).
 TABLE_12_1 = {"m": 4e-7, "b": 2e-3, "k": 0.605, "d_q": 0.0012, "d_theta": 0.0012}
 
 
@@ -43,5 +43,5 @@ TABLE_13_1_R = 0.01
 TABLE_13_1_INPUT_COSTS = (1e-4, 1e-2, 1.0)
 
 
-#: Range of spring stiffness (Nm/rad) swept in the thesis's Figs. 12.3 and 12.4.
+#: Range of spring stiffness [N m/rad] swept in the thesis's Figs. 12.3 and 12.4.
 STIFFNESS_RANGE = (0.43, 1.15)

@@ -94,7 +94,7 @@ def velocity_terms(arm, q, qd):
     arm : TwoLinkArm
         Arm parameters.
     q, qd : array_like, shape (2,)
-        Joint angles (rad) and rates (rad/s).
+        Joint angles [rad] and rates [rad/s].
 
     Returns
     -------
@@ -119,7 +119,7 @@ def forward_dynamics(arm, q, qd, tau, hand_force=None):
     arm : TwoLinkArm
         Arm parameters.
     q, qd : array_like, shape (2,)
-        Joint angles (rad) and rates (rad/s).
+        Joint angles [rad] and rates [rad/s].
     tau : array_like, shape (2,)
         Joint torques in N m.
     hand_force : array_like, shape (2,), optional
@@ -280,7 +280,7 @@ def computed_torque(arm, q, qd, qdd_desired):
     arm : TwoLinkArm
         Arm parameters.
     q, qd : array_like, shape (2,)
-        Joint angles (rad) and rates (rad/s).
+        Joint angles [rad] and rates [rad/s].
     qdd_desired : array_like, shape (2,)
         The joint accelerations wanted, in rad/s^2.
 
@@ -312,7 +312,7 @@ def pd_linearised_poles(arm, q, kp, kd):
     arm : TwoLinkArm
         Arm parameters.
     q : array_like, shape (2,)
-        The pose, rad (only the elbow angle matters).
+        The pose [rad] (only the elbow angle matters).
     kp, kd : float or array_like, shape (2,)
         PD gains per joint, N m/rad and N m s/rad.
 

@@ -25,15 +25,15 @@ class FlexibleJoint:
     Parameters
     ----------
     m : float
-        Link inertia (kg m^2).
+        Link inertia [kg m^2].
     b : float
-        Motor inertia (kg m^2).
+        Motor inertia [kg m^2].
     k : float
-        Spring stiffness (Nm/rad).
+        Spring stiffness [N m/rad].
     d_q : float
-        Link viscous damping (Nm s/rad).
+        Link viscous damping [N m s/rad].
     d_theta : float
-        Motor viscous damping (Nm s/rad).
+        Motor viscous damping [N m s/rad].
 
     Examples
     --------
@@ -267,7 +267,7 @@ class FlexibleJoint:
         Parameters
         ----------
         omega1, omega2 : float
-            Natural frequencies of the target oscillators (rad/s).
+            Natural frequencies of the target oscillators [rad/s].
         xi1, xi2 : float
             Damping ratios of the target oscillators.
 
@@ -300,7 +300,7 @@ class FlexibleJoint:
         Parameters
         ----------
         omega1, omega2 : float
-            Natural frequencies of the target oscillators (rad/s).
+            Natural frequencies of the target oscillators [rad/s].
         xi1, xi2 : float
             Damping ratios of the target oscillators.
 

@@ -22,11 +22,11 @@ class MassSpringDamper:
     Parameters
     ----------
     m : float
-        Mass (kg).
+        Mass [kg].
     k : float
-        Spring constant (N/m).
+        Spring constant [N/m].
     d : float
-        Viscous damping (N s/m).
+        Viscous damping [N s/m].
 
     Examples
     --------
@@ -62,7 +62,7 @@ class MassSpringDamper:
         return np.array([[0.0], [1.0 / self.m]])
 
     def natural_frequency(self):
-        """Undamped natural frequency of the uncontrolled system, sqrt(k/m) (rad/s).
+        """Undamped natural frequency of the uncontrolled system, sqrt(k/m) [rad/s].
 
         Returns
         -------
@@ -99,7 +99,7 @@ class MassSpringDamper:
         Parameters
         ----------
         omega0 : float
-            Target natural frequency (rad/s).
+            Target natural frequency [rad/s].
         xi : float
             Target damping ratio.
 
@@ -121,7 +121,7 @@ class MassSpringDamper:
         Parameters
         ----------
         K : array_like, 2 gains
-            Gains of ``u = -K x`` on position (N/m) and velocity (N s/m).
+            Gains of ``u = -K x`` on position [N/m] and velocity [N s/m].
 
         Returns
         -------
@@ -142,7 +142,7 @@ class MassSpringDamper:
         Parameters
         ----------
         K : array_like, 2 gains
-            Gains of ``u = -K x`` on position (N/m) and velocity (N s/m).
+            Gains of ``u = -K x`` on position [N/m] and velocity [N s/m].
 
         Returns
         -------

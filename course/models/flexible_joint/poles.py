@@ -59,7 +59,7 @@ def two_oscillator_coefficients(omega1, omega2, xi1, xi2):
     Parameters
     ----------
     omega1, omega2 : float
-        Undamped natural frequencies of the two target oscillators (rad/s).
+        Undamped natural frequencies of the two target oscillators [rad/s].
     xi1, xi2 : float
         Their damping ratios.
 

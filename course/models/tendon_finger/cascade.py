@@ -35,11 +35,11 @@ def force_lyapunov(finger, theta, theta_dot, theta_des, Kp, q=0.0):
     finger : TendonFinger
         The finger.
     theta, theta_dot, theta_des : array_like, shape (m,)
-        Motor positions (rad), velocities (rad/s) and desired positions (rad).
+        Motor positions [rad], velocities [rad/s] and desired positions [rad].
     Kp : float or array_like, shape (m,)
-        Force loop position gain, N/rad.
+        Force loop position gain [N/rad].
     q : float or array_like, shape (n,), optional
-        Joint positions (held), rad.
+        Joint positions (held) [rad].
 
     Returns
     -------
@@ -67,13 +67,13 @@ def impedance_lyapunov(M, Kp_imp, q, q_dot, q_des=0.0):
     Parameters
     ----------
     M : array_like
-        Link inertia, kg m^2 (scalar, diagonal or n x n).
+        Link inertia [kg m^2] (scalar, diagonal or n x n).
     Kp_imp : array_like
-        Impedance stiffness, Nm/rad (scalar, diagonal or n x n).
+        Impedance stiffness [N m/rad] (scalar, diagonal or n x n).
     q, q_dot : array_like, shape (n,)
-        Joint positions (rad) and velocities (rad/s).
+        Joint positions [rad] and velocities [rad/s].
     q_des : float or array_like, shape (n,), optional
-        Joint target, rad.
+        Joint target [rad].
 
     Returns
     -------
@@ -247,11 +247,11 @@ def cascade_system(M, Kp_imp, Kd_imp, P, Bf, Kp_f, Kd_f):
     Parameters
     ----------
     M : array_like
-        Link inertia (n x n; scalar or diagonal allowed), kg m^2.
+        Link inertia (n x n; scalar or diagonal allowed) [kg m^2].
     Kp_imp, Kd_imp : array_like
-        Impedance stiffness (Nm/rad) and damping (Nm s/rad).
+        Impedance stiffness [N m/rad] and damping [N m s/rad].
     P : array_like, shape (m, n)
-        Coupling matrix, m/rad.
+        Coupling matrix [m/rad].
     Bf, Kp_f, Kd_f : array_like
         Inertia, stiffness and damping of the force-error dynamics (m x m; scalars or diagonals allowed).
 

@@ -23,7 +23,7 @@ __all__ = [
 
 
 def friction_compensation(theta_dot, pulley, viscous, coulomb, velocity_scale=None):
-    """Friction estimate ``b_hat`` of eq. 11.3, as a tendon-side force (N) that cancels motor friction.
+    """Friction estimate ``b_hat`` of eq. 11.3, as a tendon-side force [N] that cancels motor friction.
 
     ``E b_hat = viscous * theta' + coulomb * sgn(theta')``; ``sgn`` is ``tanh(theta'/velocity_scale)``
     when a scale is given, else the sign function.
@@ -31,17 +31,17 @@ def friction_compensation(theta_dot, pulley, viscous, coulomb, velocity_scale=No
     Parameters
     ----------
     theta_dot : array_like
-        Motor velocities, rad/s.
+        Motor velocities [rad/s].
     pulley : array_like
-        Motor pulley radii, m.
+        Motor pulley radii [m].
     viscous, coulomb : array_like
-        Estimated viscous (Nm s/rad) and Coulomb (Nm) motor friction.
+        Estimated viscous [N m s/rad] and Coulomb [N m] motor friction.
     velocity_scale : float, optional
 
     Returns
     -------
     numpy.ndarray
-        Force-equivalent friction estimate, N.
+        Force-equivalent friction estimate [N].
 
     Examples
     --------
@@ -63,22 +63,22 @@ def force_control_torque(theta, theta_dot, theta_des, f_ff, pulley, Kp, Kd, b_ha
     Parameters
     ----------
     theta, theta_dot, theta_des : array_like, shape (m,)
-        Motor positions (rad), velocities (rad/s), desired positions (rad).
+        Motor positions [rad], velocities [rad/s], desired positions [rad].
     f_ff : array_like, shape (m,)
-        Feedforward tendon forces, N.
+        Feedforward tendon forces [N].
     pulley : array_like, shape (m,)
-        Motor pulley radii (diagonal of ``E``), m.
+        Motor pulley radii (diagonal of ``E``) [m].
     Kp, Kd : array_like
         Diagonal gains, N/rad and N s/rad (scalars or length-m vectors).
     b_hat : array_like, optional
-        Friction compensation as a force (:func:`friction_compensation`), N.
+        Friction compensation as a force (:func:`friction_compensation`) [N].
     theta_dot_des : array_like, optional
-        Desired motor velocities, rad/s.
+        Desired motor velocities [rad/s].
 
     Returns
     -------
     numpy.ndarray, shape (m,)
-        Motor torques, Nm.
+        Motor torques [N m].
 
     Examples
     --------
@@ -101,20 +101,20 @@ def impedance_torque(q, q_dot, q_des, Kp_imp, Kd_imp, q_dot_des=0.0, q_ddot_des=
     Parameters
     ----------
     q, q_dot, q_des : array_like, shape (n,)
-        Joint positions (rad), velocities (rad/s), desired positions (rad).
+        Joint positions [rad], velocities [rad/s], desired positions [rad].
     Kp_imp, Kd_imp : array_like
-        Stiffness (Nm/rad) and damping (Nm s/rad): scalars, diagonals or n x n matrices.
+        Stiffness [N m/rad] and damping [N m s/rad]: scalars, diagonals or n x n matrices.
     q_dot_des, q_ddot_des : array_like, optional
         Desired velocities and accelerations.
     M, coriolis : array_like, optional
         Link inertia and Coriolis matrix (n x n) for the feedforward terms.
     friction, gravity : array_like, optional
-        Joint friction estimate and gravity torques, Nm.
+        Joint friction estimate and gravity torques [N m].
 
     Returns
     -------
     numpy.ndarray, shape (n,)
-        Desired joint torques, Nm.
+        Desired joint torques [N m].
 
     Examples
     --------
@@ -144,18 +144,18 @@ def tendon_forces(tau, P, pretension, f_min=0.0):
     Parameters
     ----------
     tau : array_like, shape (n,)
-        Joint torques, Nm.
+        Joint torques [N m].
     P : array_like, shape (m, n)
-        Coupling matrix, m/rad.
+        Coupling matrix [m/rad].
     pretension : float
-        Null-space force scale, N.
+        Null-space force scale [N].
     f_min : float, optional
-        Smallest allowed tendon force, N.
+        Smallest allowed tendon force [N].
 
     Returns
     -------
     numpy.ndarray, shape (m,)
-        Tendon forces, N.
+        Tendon forces [N].
 
     Examples
     --------
@@ -184,16 +184,16 @@ def force_gains_for_bandwidth(finger, omega, zeta=0.7, pretension=_NOMINAL_PRETE
     finger : TendonFinger
         The finger.
     omega : float
-        Wanted natural frequency of each force loop, rad/s.
+        Wanted natural frequency of each force loop [rad/s].
     zeta : float, optional
         Wanted damping ratio.
     pretension : float, optional
-        Pretension (N) at which the tendon stiffness ``phi'`` is evaluated.
+        Pretension [N] at which the tendon stiffness ``phi'`` is evaluated.
 
     Returns
     -------
     (numpy.ndarray, numpy.ndarray)
-        ``Kp`` (N/rad) and ``Kd`` (N s/rad), one per tendon.
+        ``Kp`` [N/rad] and ``Kd`` (N s/rad), one per tendon.
 
     Raises
     ------
@@ -223,14 +223,14 @@ def impedance_gains(finger, stiffness, zeta=0.3):
     finger : TendonFinger
         A single-joint finger (its link inertia is used).
     stiffness : float
-        Wanted joint stiffness ``Kp_imp``, Nm/rad.
+        Wanted joint stiffness ``Kp_imp`` [N m/rad].
     zeta : float, optional
         Wanted damping ratio of the link.
 
     Returns
     -------
     (float, float)
-        ``Kp_imp`` (Nm/rad) and ``Kd_imp`` (Nm s/rad).
+        ``Kp_imp`` [N m/rad] and ``Kd_imp`` [N m s/rad].
 
     Examples
     --------
@@ -251,9 +251,9 @@ class FingerController:
     Kp, Kd : array_like, shape (m,)
         Tendon force PD gains (N/rad, N s/rad).
     Kp_imp, Kd_imp : array_like
-        Joint impedance (Nm/rad, Nm s/rad).
+        Joint impedance [N m/rad, N m s/rad].
     pretension : float
-        Null-space force, N (sets the mechanical stiffness).
+        Null-space force [N] (sets the mechanical stiffness).
     feedforward : bool
         Add the desired force to the motor command.
     friction_compensation : bool
@@ -262,7 +262,7 @@ class FingerController:
         Damp ``theta' - E^-1 P q'`` (the motor motion that keeps the stretch constant) instead of
         ``theta'`` alone; with a moving link the pure motor damping of eq. 11.3 also brakes the link.
     torque_limit : float, optional
-        Motor torque saturation, Nm.
+        Motor torque saturation [N m].
 
     Examples
     --------
@@ -295,12 +295,12 @@ class FingerController:
         x : array_like, shape (2(m+n),)
             State ``[theta, q, theta', q']``.
         f_des : array_like, shape (m,)
-            Wanted tendon forces, N.
+            Wanted tendon forces [N].
 
         Returns
         -------
         numpy.ndarray, shape (m,)
-            Motor torques, Nm (clipped to ``torque_limit`` when one is set).
+            Motor torques [N m] (clipped to ``torque_limit`` when one is set).
 
         Examples
         --------
@@ -331,7 +331,7 @@ class FingerController:
         x : array_like, shape (2(m+n),)
             State ``[theta, q, theta', q']``.
         q_des : float or array_like, shape (n,)
-            Joint target, rad.
+            Joint target [rad].
 
         Returns
         -------
@@ -340,7 +340,7 @@ class FingerController:
 
         Examples
         --------
-        A target 0.1 rad away asks ``Kp_imp 0.1 = 1e-4`` Nm, i.e. +-0.01 N on the two 5 mm pulleys:
+        A target 0.1 rad away asks ``Kp_imp 0.1 = 1e-4`` N m, i.e. +-0.01 N on the two 5 mm pulleys:
 
         >>> fg = default_finger()
         >>> ctrl = FingerController(fg, *force_gains_for_bandwidth(fg, 300.0), Kp_imp=1e-3)
@@ -360,12 +360,12 @@ class FingerController:
         x : array_like, shape (2(m+n),)
             State ``[theta, q, theta', q']``.
         q_des : float or array_like, shape (n,)
-            Joint target, rad.
+            Joint target [rad].
 
         Returns
         -------
         numpy.ndarray, shape (m,)
-            Motor torques, Nm.
+            Motor torques [N m].
 
         Examples
         --------
@@ -384,7 +384,7 @@ class FingerController:
         Parameters
         ----------
         q0 : float or array_like, shape (n,), optional
-            Joint positions, rad.
+            Joint positions [rad].
 
         Returns
         -------

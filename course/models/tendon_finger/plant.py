@@ -35,7 +35,7 @@ _NOMINAL_PRETENSION = 20.0      # N -- assumed; at it the joint stiffness is Tab
 
 _S_C = 2e-3                     # stiffening length of the tendon law, m -- assumed
 
-_LINK_VISCOUS = 2e-5            # Nm s/rad -- assumed, see _LINK_VISCOUS_NOTE
+_LINK_VISCOUS = 2e-5            # N m s/rad -- assumed, see _LINK_VISCOUS_NOTE
 
 
 def link_damping_ratio(d_q, stiffness, inertia=TABLE_12_1["m"]):
@@ -44,11 +44,11 @@ def link_damping_ratio(d_q, stiffness, inertia=TABLE_12_1["m"]):
     Parameters
     ----------
     d_q : float
-        Joint viscous friction, Nm s/rad.
+        Joint viscous friction [N m s/rad].
     stiffness : float
-        Spring (mechanical or impedance) stiffness, Nm/rad.
+        Spring (mechanical or impedance) stiffness [N m/rad].
     inertia : float, optional
-        Link inertia, kg m^2 (Table 12.1's ``m`` by default).
+        Link inertia [kg m^2] (Table 12.1's ``m`` by default).
 
     Returns
     -------
@@ -65,8 +65,8 @@ def link_damping_ratio(d_q, stiffness, inertia=TABLE_12_1["m"]):
 # Why the finger's joint friction is not Table 12.1's (computed, so the numbers cannot drift from the values).
 _LINK_VISCOUS_NOTE = (
     f"assumed; Table 12.1's d_q = {TABLE_12_1['d_q']:g} gives this light link a damping ratio of "
-    f"{link_damping_ratio(TABLE_12_1['d_q'], TABLE_12_1['k']):.2f} on the {TABLE_12_1['k']:g} Nm/rad spring and "
-    f"{link_damping_ratio(TABLE_12_1['d_q'], 4e-3):.0f} on a 4e-3 Nm/rad impedance, so no impedance could be felt; "
+    f"{link_damping_ratio(TABLE_12_1['d_q'], TABLE_12_1['k']):.2f} on the {TABLE_12_1['k']:g} N m/rad spring and "
+    f"{link_damping_ratio(TABLE_12_1['d_q'], 4e-3):.0f} on a 4e-3 N m/rad impedance, so no impedance could be felt; "
     f"{_LINK_VISCOUS:g} gives {link_damping_ratio(_LINK_VISCOUS, TABLE_12_1['k']):.3f} on the spring. "
     "Chapters 9-10's flexible joint keeps Table 12.1's value: a different joint")
 
@@ -75,15 +75,15 @@ _LINK_VISCOUS_NOTE = (
 PARAMETERS = {
     "motor_inertia": (TABLE_12_1["b"], "kg m^2", "Table 12.1 (b)"),
     "link_inertia": (TABLE_12_1["m"], "kg m^2", "Table 12.1 (m)"),
-    "joint_stiffness_nominal": (TABLE_12_1["k"], "Nm/rad", "Table 12.1 (k), reached at the nominal pretension"),
-    "motor_viscous": (TABLE_12_1["d_theta"], "Nm s/rad", "Table 12.1 (d_theta)"),
-    "stiffness_range": (STIFFNESS_RANGE, "Nm/rad", "Fig. 12.3/12.4 range of adjustable stiffness"),
+    "joint_stiffness_nominal": (TABLE_12_1["k"], "N m/rad", "Table 12.1 (k), reached at the nominal pretension"),
+    "motor_viscous": (TABLE_12_1["d_theta"], "N m s/rad", "Table 12.1 (d_theta)"),
+    "stiffness_range": (STIFFNESS_RANGE, "N m/rad", "Fig. 12.3/12.4 range of adjustable stiffness"),
     "pulley_radius": (_R, "m", "assumed (motor and joint pulleys alike)"),
     "nominal_pretension": (_NOMINAL_PRETENSION, "N", "assumed"),
     "stiffening_length": (_S_C, "m", "assumed (tendon law phi' = k0 + phi/s_c)"),
-    "motor_coulomb": (0.02, "Nm", "assumed"),
+    "motor_coulomb": (0.02, "N m", "assumed"),
     "coulomb_velocity": (0.05, "rad/s", "assumed (tanh smoothing of the Coulomb friction)"),
-    "link_viscous": (_LINK_VISCOUS, "Nm s/rad", _LINK_VISCOUS_NOTE),
+    "link_viscous": (_LINK_VISCOUS, "N m s/rad", _LINK_VISCOUS_NOTE),
     "control_delay": (CONTROL_DELAY, "s", "sec. 11.2"),
     "sample_time": (CONTROL_DELAY, "s", "assumed: one sample of delay at a 3 kHz rate"),
 }
@@ -96,9 +96,9 @@ class ExponentialTendon:
     Parameters
     ----------
     k0 : float
-        Stiffness at zero stretch, N/m (> 0).
+        Stiffness at zero stretch [N/m] (> 0).
     s_c : float
-        Stiffening length, m (> 0): the stiffness is ``k0 + f / s_c``.
+        Stiffening length [m] (> 0): the stiffness is ``k0 + f / s_c``.
 
     Examples
     --------
@@ -117,7 +117,7 @@ class ExponentialTendon:
             raise ValueError(f"expected k0 > 0 and s_c > 0, got k0={self.k0}, s_c={self.s_c}")
 
     def force(self, s):
-        """Tendon force (N) at stretch ``s`` (m).
+        """Tendon force [N] at stretch ``s`` [m].
 
         Parameters
         ----------
@@ -139,7 +139,7 @@ class ExponentialTendon:
         return self.k0 * self.s_c * np.expm1(np.asarray(s, dtype=float) / self.s_c)
 
     def stiffness(self, s):
-        """``d phi / d s`` (N/m) at stretch ``s``.
+        """``d phi / d s`` [N/m] at stretch ``s``.
 
         Parameters
         ----------
@@ -160,7 +160,7 @@ class ExponentialTendon:
         return self.k0 * np.exp(np.asarray(s, dtype=float) / self.s_c)
 
     def stiffness_at_force(self, f):
-        """Stiffness (N/m) of a tendon carrying force ``f``.
+        """Stiffness [N/m] of a tendon carrying force ``f``.
 
         Parameters
         ----------
@@ -180,7 +180,7 @@ class ExponentialTendon:
         return self.k0 + np.asarray(f, dtype=float) / self.s_c
 
     def stretch(self, f):
-        """Inverse law: the stretch (m) that gives force ``f`` (needs ``f > -k0 s_c``).
+        """Inverse law: the stretch [m] that gives force ``f`` (needs ``f > -k0 s_c``).
 
         Parameters
         ----------
@@ -254,21 +254,21 @@ class TendonFinger:
     Parameters
     ----------
     motor_inertia : array_like, shape (m,)
-        Diagonal of ``B``, kg m^2.
+        Diagonal of ``B`` [kg m^2].
     link_inertia : array_like, shape (n, n)
-        ``M`` (constant: a single joint, or small motions), kg m^2.
+        ``M`` (constant: a single joint, or small motions) [kg m^2].
     pulley : array_like, shape (m,)
-        Motor pulley radii (diagonal of ``E``), m.
+        Motor pulley radii (diagonal of ``E``) [m].
     coupling : array_like, shape (m, n)
-        ``P``: tendon travel per joint radian, m/rad.
+        ``P``: tendon travel per joint radian [m/rad].
     tendon : ExponentialTendon
         The force law, the same for every tendon.
     motor_viscous, motor_coulomb : array_like, shape (m,)
-        Motor friction: ``b_m = -(d theta' + c tanh(theta' / v))``, Nm s/rad and Nm.
+        Motor friction ``b_m = -(d theta' + c tanh(theta' / v))``: ``d`` [N m s/rad] and ``c`` [N m].
     coulomb_velocity : float
-        ``v`` of the tanh smoothing, rad/s.
+        ``v`` of the tanh smoothing [rad/s].
     link_viscous : array_like, shape (n,)
-        Joint viscous friction ``D_q``, Nm s/rad.
+        Joint viscous friction ``D_q`` [N m s/rad].
 
     Examples
     --------
@@ -325,19 +325,19 @@ class TendonFinger:
         return self.coupling
 
     def stretch(self, theta, q):
-        """Tendon stretches ``E theta - P q`` (m).
+        """Tendon stretches ``E theta - P q`` [m].
 
         Parameters
         ----------
         theta : array_like, shape (m,)
-            Motor positions, rad.
+            Motor positions [rad].
         q : array_like, shape (n,)
-            Joint positions, rad.
+            Joint positions [rad].
 
         Returns
         -------
         numpy.ndarray, shape (m,)
-            Stretch of each tendon, m.
+            Stretch of each tendon [m].
 
         Examples
         --------
@@ -350,19 +350,19 @@ class TendonFinger:
         return self.pulley * np.asarray(theta, float) - self.coupling @ np.atleast_1d(np.asarray(q, float))
 
     def tendon_force(self, theta, q):
-        """Tendon forces ``phi(E theta - P q)`` (N).
+        """Tendon forces ``phi(E theta - P q)`` [N].
 
         Parameters
         ----------
         theta : array_like, shape (m,)
-            Motor positions, rad.
+            Motor positions [rad].
         q : array_like, shape (n,)
-            Joint positions, rad.
+            Joint positions [rad].
 
         Returns
         -------
         numpy.ndarray, shape (m,)
-            Force in each tendon, N.
+            Force in each tendon [N].
 
         Examples
         --------
@@ -374,17 +374,17 @@ class TendonFinger:
         return self.tendon.force(self.stretch(theta, q))
 
     def motor_friction(self, theta_dot):
-        """Friction torque acting on the motors (opposes the motion), Nm.
+        """Friction torque acting on the motors (opposes the motion) [N m].
 
         Parameters
         ----------
         theta_dot : array_like, shape (m,)
-            Motor velocities, rad/s.
+            Motor velocities [rad/s].
 
         Returns
         -------
         numpy.ndarray, shape (m,)
-            ``-(d theta' + c tanh(theta' / v))`` for each motor, Nm.
+            ``-(d theta' + c tanh(theta' / v))`` for each motor [N m].
 
         Examples
         --------
@@ -402,14 +402,14 @@ class TendonFinger:
         Parameters
         ----------
         f : array_like, shape (m,)
-            Wanted tendon forces, N (each above ``-k0 s_c``).
+            Wanted tendon forces [N] (each above ``-k0 s_c``).
         q : array_like, shape (n,)
-            Joint positions, rad.
+            Joint positions [rad].
 
         Returns
         -------
         numpy.ndarray, shape (m,)
-            Motor positions ``E^-1 (phi^-1(f) + P q)``, rad.
+            Motor positions ``E^-1 (phi^-1(f) + P q)`` [rad].
 
         Examples
         --------
@@ -421,17 +421,17 @@ class TendonFinger:
         return (self.tendon.stretch(f) + self.coupling @ np.atleast_1d(np.asarray(q, float))) / self.pulley
 
     def joint_stiffness(self, f):
-        """Mechanical joint stiffness ``P^T diag(phi') P`` (Nm/rad) with tendon forces ``f``, motors held.
+        """Mechanical joint stiffness ``P^T diag(phi') P`` [N m/rad] with tendon forces ``f``, motors held.
 
         Parameters
         ----------
         f : float or array_like, shape (m,)
-            Tendon forces, N (a scalar means the same force in every tendon).
+            Tendon forces [N] (a scalar means the same force in every tendon).
 
         Returns
         -------
         numpy.ndarray, shape (n, n)
-            Joint stiffness, Nm/rad.
+            Joint stiffness [N m/rad].
 
         Examples
         --------
@@ -450,20 +450,20 @@ class TendonFinger:
         Parameters
         ----------
         theta, q : array_like
-            Motor (shape (m,)) and joint (shape (n,)) positions, rad.
+            Motor (shape (m,)) and joint (shape (n,)) positions [rad].
         theta_dot, q_dot : array_like
-            Motor and joint velocities, rad/s.
+            Motor and joint velocities [rad/s].
         tau_m : array_like, shape (m,)
-            Motor torques, Nm.
+            Motor torques [N m].
         tau_ext : float or array_like, shape (n,), optional
-            External torque on the joints, Nm.
+            External torque on the joints [N m].
 
         Returns
         -------
         theta_ddot : numpy.ndarray, shape (m,)
-            Motor accelerations, rad/s^2.
+            Motor accelerations [rad/s^2].
         q_ddot : numpy.ndarray, shape (n,)
-            Joint accelerations, rad/s^2.
+            Joint accelerations [rad/s^2].
 
         Examples
         --------
@@ -485,7 +485,7 @@ def default_finger():
     """The kit's one-joint, two-tendon finger (values and sources in :data:`PARAMETERS`).
 
     The tendon law's ``k0`` is derived so that, at the nominal pretension of 20 N, the joint
-    stiffness ``2 r^2 phi'`` equals Table 12.1's ``k = 0.605`` Nm/rad.
+    stiffness ``2 r^2 phi'`` equals Table 12.1's ``k = 0.605`` N m/rad.
 
     The pretension is a controller setting (:class:`FingerController`), not part of the finger.
 
@@ -524,7 +524,7 @@ def pretension_for_joint_stiffness(finger, k_joint):
     finger : TendonFinger
         A single-joint finger.
     k_joint : float
-        Wanted joint stiffness, Nm/rad.
+        Wanted joint stiffness [N m/rad].
 
     Returns
     -------

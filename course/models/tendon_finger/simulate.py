@@ -124,7 +124,7 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
 
 
 def frequency_response(ctrl, omega, delay=0.0):
-    """Gain and phase from ``q_des`` to ``q`` of the linearised loop at frequencies ``omega`` (rad/s).
+    """Gain and phase from ``q_des`` to ``q`` of the linearised loop at frequencies ``omega`` [rad/s].
 
     The reference enters through the impedance law (``q_des`` shifts the stiffness term); a pure
     control delay multiplies the controller's contribution by ``exp(-j omega delay)``.
@@ -133,9 +133,9 @@ def frequency_response(ctrl, omega, delay=0.0):
     ----------
     ctrl : FingerController
     omega : array_like
-        Frequencies, rad/s.
+        Frequencies [rad/s].
     delay : float, optional
-        Control delay, s.
+        Control delay [s].
 
     Returns
     -------

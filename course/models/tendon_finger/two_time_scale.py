@@ -109,7 +109,7 @@ def boundary_layer_poles(ctrl):
     Returns
     -------
     numpy.ndarray of complex, shape (2m,)
-        The fast poles, rad/s.
+        The fast poles [rad/s].
 
     Examples
     --------
@@ -143,7 +143,7 @@ def reduced_poles(ctrl):
     Returns
     -------
     numpy.ndarray of complex, shape (2n,)
-        The slow poles, rad/s.
+        The slow poles [rad/s].
 
     Examples
     --------
@@ -281,7 +281,7 @@ def singular_perturbation_holds(ctrl, min_ratio=SP_MIN_RATIO, max_error=SP_MAX_E
     max_error : float
         Largest acceptable :func:`slow_pole_error`.
     sample_time : float, optional
-        Control sample time, s (:func:`sampled_spectral_radius`).
+        Control sample time [s] (:func:`sampled_spectral_radius`).
     delay_samples : int, optional
         Delay in whole samples.
 
@@ -365,7 +365,7 @@ def sampled_spectral_radius(ctrl, sample_time=CONTROL_DELAY, delay_samples=1):
 
 def fastest_stable_force_loop(finger, k_imp=4e-3, pretension=_NOMINAL_PRETENSION, zeta=0.7,
                               sample_time=CONTROL_DELAY, delay_samples=1, bounds=(100.0, 1e4)):
-    """Largest force-loop bandwidth (rad/s) of :func:`force_gains_for_bandwidth` the sampled, delayed loop tolerates.
+    """Largest force-loop bandwidth [rad/s] of :func:`force_gains_for_bandwidth` the sampled, delayed loop tolerates.
 
     Bisection on :func:`sampled_spectral_radius` = 1 (impedance from :func:`impedance_gains`).
 
@@ -374,17 +374,17 @@ def fastest_stable_force_loop(finger, k_imp=4e-3, pretension=_NOMINAL_PRETENSION
     finger : TendonFinger
         The finger.
     k_imp : float, optional
-        Impedance stiffness, Nm/rad (its damping from :func:`impedance_gains`).
+        Impedance stiffness [N m/rad] (its damping from :func:`impedance_gains`).
     pretension : float, optional
-        Pretension, N.
+        Pretension [N].
     zeta : float, optional
         Damping ratio of the force loops.
     sample_time : float, optional
-        Control sample time, s.
+        Control sample time [s].
     delay_samples : int, optional
         Delay in whole samples.
     bounds : tuple of float, optional
-        ``(low, high)`` bracket of bandwidths searched, rad/s.
+        ``(low, high)`` bracket of bandwidths searched [rad/s].
 
     Returns
     -------
