@@ -15,6 +15,7 @@ import scipy.integrate
 from course.examples import WorkedExample
 from course.models import tendon_finger as tf
 from course.models.flexible_joint import TABLE_12_1
+from course.models.timeresp import TimeResponse
 
 __all__ = ["worked_examples", "nominal_controller", "lyapunov_along_held_loop", "printed_W_is_never_positive",
            "measured_ff_frequency"]
@@ -57,12 +58,13 @@ def lyapunov_along_held_loop(feedforward="desired", over_compensation=1.0, t_fin
     over_compensation : float
         Friction estimate as a multiple of the true friction.
     t_final : float
-        Duration, s.
+        Duration [s].
 
     Returns
     -------
-    (numpy.ndarray, numpy.ndarray)
-        Times and values of ``V``.
+    TimeResponse
+        Unpacks as ``t, y``: times [s] and values of ``V`` [J] (also named ``V``); ``x`` holds the
+        motor states ``[theta, theta']`` [rad, rad/s] as rows.
 
     Examples
     --------
@@ -89,7 +91,7 @@ def lyapunov_along_held_loop(feedforward="desired", over_compensation=1.0, t_fin
     t = np.linspace(0.0, t_final, 801)
     sol = scipy.integrate.solve_ivp(rhs, (0, t_final), x0, t_eval=t, rtol=1e-10, atol=1e-12)
     V = np.array([tf.force_lyapunov(fg, a, b, th_des, Kp) for a, b in zip(sol.y[:2].T, sol.y[2:].T)])
-    return sol.t, V
+    return TimeResponse(sol.t, V, x=sol.y.T, signals={"V": V})
 
 
 def measured_ff_frequency(omega=60.0):

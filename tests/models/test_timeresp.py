@@ -6,6 +6,7 @@ import pickle
 import numpy as np
 import pytest
 
+from course.examples.tendon import lyapunov_along_held_loop
 from course.models import frequency, jitter, observer, pid
 from course.models import latency as lat
 from course.models import tendon_finger as tf
@@ -126,6 +127,7 @@ TIME_RESPONSES = {
     "tendon_finger.simulate (position)":
         (lambda: _finger_run("position"), ("x", "u", "theta", "q", "theta_dot", "q_dot", "tau", "force", "reference")),
     "tendon_finger.simulate (force)": (lambda: _finger_run("force"), ("x", "u", "force", "tau")),
+    "examples.tendon.lyapunov_along_held_loop": (lambda: lyapunov_along_held_loop(t_final=0.002), ("x", "V")),
 }
 
 
@@ -162,14 +164,16 @@ def test_the_named_signals_say_what_they_hold():
 
 
 def _documented_time_responses():
-    """Every public function or method of course.models whose numpydoc Returns section is a TimeResponse."""
+    """Every public function or method of course.models and course.examples whose Returns is a TimeResponse."""
     import importlib
     import inspect
     import pkgutil
 
+    import course.examples
     import course.models
     found = set()
-    for info in pkgutil.walk_packages(course.models.__path__, "course.models."):
+    for info in [*pkgutil.walk_packages(course.models.__path__, "course.models."),
+                 *pkgutil.walk_packages(course.examples.__path__, "course.examples.")]:
         module = importlib.import_module(info.name)
         for name, obj in vars(module).items():
             if name.startswith("_") or getattr(obj, "__module__", None) != info.name:
@@ -181,7 +185,7 @@ def _documented_time_responses():
                 doc = inspect.getdoc(func) or ""
                 returns = doc.split("Returns\n-------\n", 1)[1:] if "Returns\n-------\n" in doc else []
                 if returns and returns[0].lstrip().startswith("TimeResponse"):
-                    found.add(f"{info.name.removeprefix('course.models.')}.{qual}")
+                    found.add(f"{info.name.removeprefix('course.models.').removeprefix('course.')}.{qual}")
     return found
 
 
