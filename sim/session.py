@@ -15,7 +15,7 @@ __all__ = ["SessionLog"]
 
 
 def _number(v):
-    return "" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.6g}"
+    return "" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.9g}"
 
 
 class SessionLog:

@@ -90,6 +90,8 @@ CONTROL_PERIOD = 5
 #: Part d's computed-torque compensator runs every simulation step (1 ms): it is compared with
 #: continuous-time second-order theory, which a 5 ms hold would blur by up to 1.3 percentage points.
 THEORY_PERIOD = 1
+#: Simulated seconds within which the hand must touch the ball in the reach checks (the window's test uses it too).
+TOUCH_LIMIT = 4.0
 
 #: Relative precision a correct float32 computation reaches in the pure checks (see the module text).
 RTOL = 1e-6
@@ -507,7 +509,7 @@ def test_foveation_hidden(student, rng):
     _check_foveation(student, rng)
 
 
-def _check_reach(student, rng, n, limit=4.0):
+def _check_reach(student, rng, n, limit=TOUCH_LIMIT):
     pieces = _student_pieces(student)
     gains = _student_gains(student)
     for _ in range(n):

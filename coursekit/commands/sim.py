@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import pathlib
+import sys
 
 HELP = "Run a simulator scene: a pygame window (click to place the ball), or --headless to a CSV log and a plot."
 
@@ -11,7 +12,11 @@ def add_arguments(parser):
 
     parser.add_argument("name", choices=sorted(SCENES), help="the scene")
     parser.add_argument("--headless", action="store_true", help="no window: run, then write a CSV log and plots")
-    parser.add_argument("--seconds", type=float, default=3.0, help="simulated time for --headless (s)")
+    parser.add_argument("--seconds", type=float, default=None,
+                        help="simulated time (s): for --headless (3 s by default), or the window closes after it")
+    parser.add_argument("--record", metavar="FILE", default=None,
+                        help="write the session's CSV to FILE (a row per 20 ms: time, joint angles, errors, "
+                             "phase, arm, ball, estimate)")
     parser.add_argument("--out", default="sim-out", help="directory for the --headless files")
     parser.add_argument("--ball", type=float, nargs=2, metavar=("X", "Y"), default=None,
                         help="ball position in m (Roger; a default one otherwise)")
@@ -30,10 +35,31 @@ def _builder(args):
     return make
 
 
+def _record_headless(scene, controller, seconds, path, options):
+    """Run as the window would, a log row per 20 ms frame, and write the session CSV."""
+    from sim.runner import Simulation
+    from sim.session import SessionLog
+
+    simulation = Simulation(scene, controller, **options)
+    log = SessionLog(scene.dof_names)
+    frame = max(1, int(round(0.02 / simulation.dt)))
+    total = int(round(seconds / simulation.dt))
+    while simulation.steps < total:
+        simulation.advance(min(frame, total - simulation.steps))
+        log.add(scene, controller)
+    log.to_csv(path)
+    return simulation.recorder
+
+
 def run(args):
     import matplotlib
     from sim.scenes import default_controller
 
+    if args.record and not pathlib.Path(args.record).resolve().parent.is_dir():
+        # checked before the run: a session is not lost at its end for want of a folder
+        print(f"course sim: cannot write --record {args.record}: the folder "
+              f"{pathlib.Path(args.record).resolve().parent} does not exist", file=sys.stderr)
+        return 2
     make = _builder(args)
     options = {"control_period": args.control_period, "latency": args.latency}
     if not args.headless:
@@ -42,10 +68,12 @@ def run(args):
         import pygame
         from sim.viewer import run_window
         try:
-            run_window(make, default_controller, **options)
+            run_window(make, default_controller, seconds=args.seconds, record=args.record, **options)
         except pygame.error as exc:          # no screen (a server, a container): say what to do
             print(f"course sim: cannot open a window ({exc}); run with --headless to write files instead")
             return 1
+        if args.record:
+            print(f"{args.name}: session -> {args.record}")
         return 0
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -54,8 +82,13 @@ def run(args):
 
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    seconds = 3.0 if args.seconds is None else args.seconds
     scene = make()
-    rec = simulate(scene, default_controller(scene), args.seconds, **options)
+    controller = default_controller(scene)
+    if args.record:
+        rec = _record_headless(scene, controller, seconds, args.record, options)
+    else:
+        rec = simulate(scene, controller, seconds, **options)
     rec.to_csv(out / f"{args.name}.csv")
     fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     rec.plot("actual", ax=axes[0], title=f"{args.name}: positions (dashed: references)")
@@ -64,6 +97,6 @@ def run(args):
     fig.savefig(out / f"{args.name}.png", dpi=100)
     plt.close(fig)
     snapshot(scene, out / f"{args.name}-final.png")
-    print(f"{args.name}: {len(rec)} steps of {args.seconds} s -> {out / (args.name + '.csv')}, "
+    print(f"{args.name}: {len(rec)} steps of {seconds} s -> {out / (args.name + '.csv')}, "
           f"{out / (args.name + '.png')}, {out / (args.name + '-final.png')}")
     return 0

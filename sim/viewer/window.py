@@ -48,6 +48,8 @@ class Bench:
         Simulation paused; error chart shown; the window stays open.
     tuning : str
         The part (``"arm"`` or ``"eye"``) whose gains the arrow keys change.
+    layout : dict of str to pygame.Rect
+        Where the last frame drew the world, the eye strips and the chart (set by :func:`run_window`).
     view : sim.viewer.WorldView
         The world's metre-to-pixel mapping, from the scene's bounds.
 
@@ -69,6 +71,7 @@ class Bench:
         self.tuning, self.message = "arm", ""
         self.gains = {}            # the user's nudges, kept across resets
         self.simulation = None
+        self.layout = {}
         self._start()
 
     @property
@@ -408,7 +411,7 @@ def run_window(build, make_controller, size=700, fps=50, max_frames=None, second
                 n = steps_per_frame if limit is None else min(steps_per_frame, limit - simulated)
                 bench.simulation.advance(n)
                 simulated += n
-            draw_window(screen, bench, panel)
+            bench.layout = draw_window(screen, bench, panel)
             pygame.display.flip()
             if log is not None:
                 log.add(bench.scene, bench.controller)
