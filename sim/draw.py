@@ -1,13 +1,23 @@
-"""Drawing a scene without a window: matplotlib artists, frames for an inline animation, PNG snapshots."""
+"""Drawing a scene without a window: matplotlib artists, frames for an inline animation, PNG snapshots.
+
+For Roger a frame also shows what the window's panel shows (:mod:`sim.bench`): the two eye images as
+strips (ball red, hands blue), the phase and the arm, and the triangulated estimate against the ball.
+"""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
+import numpy as np
 from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Circle
 
+from .bench import bench_state
 from .runner import Simulation
 
-__all__ = ["draw_scene", "capture", "animate", "animation_html", "snapshot"]
+__all__ = ["draw_scene", "draw_eye_strips", "draw_bench", "capture", "animate", "animation_html", "snapshot"]
+
+#: RGB (0..1) of the eye-image labels: background, ball, hand (the window's colours).
+_STRIP_RGB = np.array([(235, 235, 235), (220, 30, 30), (65, 105, 225)]) / 255.0
+_ESTIMATE = (0.0, 160 / 255, 60 / 255)
 
 
 def draw_scene(ax, items, bounds, title=None):
@@ -54,8 +64,86 @@ def draw_scene(ax, items, bounds, title=None):
     return ax
 
 
+def draw_eye_strips(ax, images):
+    """Draw the two eye images as two strips (left eye on top), pixel 127 at the left as in the window.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes to draw in (cleared first).
+    images : tuple of array_like
+        ``(left, right)`` images of labels 0 (background), 1 (ball), 2 (hand).
+
+    Returns
+    -------
+    matplotlib.image.AxesImage
+
+    Examples
+    --------
+    >>> _, ax = plt.subplots()
+    >>> im = draw_eye_strips(ax, (np.r_[np.zeros(64), np.ones(64)], np.zeros(128)))
+    >>> im.get_array().shape, im.get_array()[0, 0].round(3).tolist()     # the ball is on the left eye's left
+    ((2, 128, 3), [0.863, 0.118, 0.118])
+    """
+    ax.clear()
+    labels = np.array([np.asarray(image, dtype=int)[::-1] for image in images])
+    im = ax.imshow(_STRIP_RGB[np.clip(labels, 0, 2)], aspect="auto", interpolation="nearest")
+    ax.axvline(len(labels[0]) / 2 - 0.5, color="k", lw=0.6)
+    ax.set_yticks([0, 1], ["left eye", "right eye"])
+    ax.set_xticks([])
+    ax.set_xlabel("eye images (red: ball, blue: hand)")
+    return im
+
+
+def draw_bench(ax, strips_ax, state):
+    """Add the bench's view of Roger to a drawn scene: estimate against ball, phase, arm, eye strips.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The world, already drawn by :func:`draw_scene`.
+    strips_ax : matplotlib.axes.Axes or None
+        Where the eye strips go (skipped when None or when the state has no images).
+    state : sim.bench.BenchState
+        What to show.
+
+    Returns
+    -------
+    str
+        The text added to the world axes, a line each: phase and arm, estimate, contact force.
+
+    Examples
+    --------
+    >>> from sim.roger import RogerScene
+    >>> scene = RogerScene(ball=(0.8, 0.5))
+    >>> fig, (ax, strips) = plt.subplots(2, 1)
+    >>> _ = draw_scene(ax, scene.draw_items(), scene.bounds)
+    >>> draw_bench(ax, strips, bench_state(scene, scene.default_controller()))
+    'phase look, arm -\nestimate -'
+    """
+    parts = []
+    if state.phase is not None:
+        parts.append(f"phase {state.phase}, arm {state.arm or '-'}")
+    if state.ball is not None:
+        if state.estimate is None:
+            parts.append("estimate -")
+        else:
+            (ex, ey), (bx, by) = state.estimate, state.ball
+            ax.plot([ex, bx], [ey, by], color=_ESTIMATE, lw=0.8)
+            ax.plot([ex], [ey], "x", color=_ESTIMATE, ms=9, mew=2, label="estimate")
+            parts.append(f"estimate ({ex:.2f}, {ey:.2f}) m, off by {1000 * state.estimate_error:.0f} mm")
+    if state.contact_force is not None and any(f > 0 for f in state.contact_force):
+        parts.append("contact {:.0f} N, {:.0f} N".format(*state.contact_force))
+    text = "\n".join(parts)
+    if text:
+        ax.text(0.02, 0.98, text, transform=ax.transAxes, va="top", fontsize="small")
+    if strips_ax is not None and state.images is not None:
+        draw_eye_strips(strips_ax, state.images)
+    return text
+
+
 def capture(scene, controller, seconds, every=40, **run_options):
-    """Run ``scene`` and keep a drawing of it every ``every`` steps.
+    """Run ``scene`` and keep a drawing of it, and what the bench shows, every ``every`` steps.
 
     Parameters
     ----------
@@ -70,15 +158,15 @@ def capture(scene, controller, seconds, every=40, **run_options):
     -------
     recorder : sim.Recorder
         The run's history.
-    frames : list of (float, list)
-        ``(time, draw_items)`` pairs.
+    frames : list of (float, list, sim.bench.BenchState)
+        ``(time, draw_items, state)``: the state carries Roger's phase, eye images and estimate.
 
     Examples
     --------
     >>> from sim.direct_drive import DirectDriveScene
     >>> rec, frames = capture(DirectDriveScene(), lambda t, s: [0.01], 0.2, every=50)
-    >>> len(frames), len(rec)
-    (4, 200)
+    >>> len(frames), len(rec), frames[0][2].phase
+    (4, 200, None)
     """
     frames = []
     simulation = Simulation(scene, controller, **run_options)
@@ -86,7 +174,7 @@ def capture(scene, controller, seconds, every=40, **run_options):
     done = 0
     while done < n:
         chunk = min(every, n - done)
-        frames.append((scene.time, scene.draw_items()))
+        frames.append((scene.time, scene.draw_items(), bench_state(scene, controller)))
         simulation.advance(chunk)
         done += chunk
     return simulation.recorder, frames
@@ -97,8 +185,9 @@ def animate(frames, bounds, title="", interval=40):
 
     Parameters
     ----------
-    frames : list of (float, list)
-        From :func:`capture`.
+    frames : list of tuple
+        From :func:`capture`: ``(time, draw_items, state)``, or ``(time, draw_items)``. When the
+        states have eye images (Roger) the eye strips are drawn under the world.
     bounds : tuple of float
         Drawing limits, m.
     title : str, optional
@@ -120,11 +209,18 @@ def animate(frames, bounds, title="", interval=40):
     >>> type(anim).__name__, len(anim.to_jshtml()) > 1000
     ('FuncAnimation', True)
     """
-    fig, ax = plt.subplots(figsize=(5, 5), dpi=72)     # every frame becomes a PNG: keep them light
+    states = [frame[2] if len(frame) > 2 else None for frame in frames]
+    eyes = any(s is not None and s.images is not None for s in states)
+    if eyes:            # every frame becomes a PNG: keep them light
+        fig, (ax, strips) = plt.subplots(2, 1, figsize=(5, 6), dpi=72, height_ratios=(5, 1), layout="constrained")
+    else:
+        (fig, ax), strips = plt.subplots(figsize=(5, 5), dpi=72), None
 
     def show(k):
-        t, items = frames[k]
+        t, items = frames[k][0], frames[k][1]
         draw_scene(ax, items, bounds, title=f"{title}  t = {t:.2f} s".strip())
+        if states[k] is not None:
+            draw_bench(ax, strips, states[k])
         return []
 
     anim = FuncAnimation(fig, show, frames=len(frames), interval=interval, blit=False)
@@ -139,7 +235,7 @@ def animation_html(frames, bounds, title="", interval=40):
 
     Parameters
     ----------
-    frames : list of (float, list)
+    frames : list of tuple
         From :func:`capture`.
     bounds : tuple of float
         Drawing limits ``(xmin, xmax, ymin, ymax)``, m.

@@ -1,4 +1,8 @@
-"""Jupyter helpers: an inline animation of a run, and an interactive ball placer (click or sliders)."""
+"""Jupyter helpers: an inline animation of a run, and an interactive ball placer (click or sliders).
+
+For Roger the animation shows what the pygame window's panel shows (see :func:`sim.draw.draw_bench`):
+the eye images as strips, the phase and the arm, the triangulated estimate against the ball.
+"""
 from __future__ import annotations
 
 import matplotlib
@@ -69,6 +73,10 @@ class BallPlacer:
     ----------
     recorder : sim.Recorder or None
         History of the last placement.
+    frames : list of tuple
+        The last placement's frames (:func:`sim.draw.capture`): time, drawing, bench state.
+    message : str
+        What the last placement said: why Roger cannot see or reach the ball there, or where it was placed.
 
     Examples
     --------
@@ -83,7 +91,7 @@ class BallPlacer:
 
         self.build, self.make_controller = build, make_controller
         self.seconds, self.run_options = seconds, run_options
-        self.recorder = None
+        self.recorder, self.frames, self.message = None, [], ""
         self.output = widgets.Output()
         scene = build()
         xmin, xmax, ymin, ymax = scene.bounds
@@ -134,16 +142,22 @@ class BallPlacer:
         try:
             scene.place_ball(x, y)
         except ValueError as exc:
+            self.message = f"ball not placed: {exc}"
             if show:
                 with self.output:
-                    print(f"ball not placed: {exc}")
+                    print(self.message)
             return None
+        problem = getattr(scene, "target_problem", None)
+        reason = problem(x, y) if problem else None
+        self.message = f"ball at ({x:.2f}, {y:.2f}) m" + (f": {reason}" if reason else "")
         rec, frames = capture(scene, self.make_controller(scene), self.seconds, **self.run_options)
-        self.recorder = rec
+        self.recorder, self.frames = rec, frames
         if not show:
             return rec
         self.output.clear_output()
         with self.output:
+            if reason:
+                print(self.message)
             display(HTML(animation_html(frames, scene.bounds, title=f"ball at ({x:.2f}, {y:.2f}) m")))
             ax = rec.plot("error", title=f"errors after placing the ball at ({x:.2f}, {y:.2f}) m")
             plt.show()

@@ -107,3 +107,38 @@ def test_inline_player_needs_no_network():
     html = animation_html(frames, scene.bounds, title="two frames")
     assert not re.search(r"(?:href|src)=\"https?://", html)
     assert 'class="fa ' not in html and "\u25b6" in html
+
+
+def test_roger_animation_frames_show_phase_eye_strips_and_estimate():
+    """The Jupyter viewer's frames carry what the window's panel shows, and a frame draws it."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from sim.draw import draw_bench, draw_scene
+
+    placer = BallPlacer(lambda: build("roger"), default_controller, seconds=0.6)
+    placer.place(0.8, 0.5, show=False)
+    states = [frame[2] for frame in placer.frames]
+    assert [s.phase for s in states][0] == "look" and states[-1].phase == "touch" and states[-1].arm == "left"
+    fig, (ax, strips) = plt.subplots(2, 1)
+    t, items, state = placer.frames[-1]
+    draw_scene(ax, items, build("roger").bounds)
+    text = draw_bench(ax, strips, state)
+    phase, estimate, contact = text.split("\n")
+    assert phase == "phase touch, arm left" and estimate.startswith("estimate (") and "off by" in estimate
+    assert contact.startswith("contact ")
+    shown = strips.images[0].get_array()                # the strips' RGB: red where the ball is seen
+    assert shown.shape == (2, 128, 3)
+    red = np.all(np.isclose(shown, np.array([220, 30, 30]) / 255), axis=-1)
+    assert red[0].any() and red[1].any()
+    marker = [line for line in ax.lines if line.get_label() == "estimate"]
+    assert marker and tuple(marker[0].get_xydata()[0]) == pytest.approx(state.estimate)
+    plt.close(fig)
+    html = animation_html(placer.frames[::10], build("roger").bounds)
+    assert "<script" in html
+
+
+def test_ball_placer_says_why_roger_cannot_reach():
+    placer = BallPlacer(lambda: build("roger"), default_controller, seconds=0.02)
+    placer.place(-0.8, 0.5, show=False)
+    assert "Roger cannot look there" in placer.message
