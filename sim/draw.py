@@ -118,8 +118,8 @@ def draw_bench(ax, strips_ax, state):
     >>> scene = RogerScene(ball=(0.8, 0.5))
     >>> fig, (ax, strips) = plt.subplots(2, 1)
     >>> _ = draw_scene(ax, scene.draw_items(), scene.bounds)
-    >>> draw_bench(ax, strips, bench_state(scene, scene.default_controller()))
-    'phase look, arm -\nestimate -'
+    >>> draw_bench(ax, strips, bench_state(scene, scene.default_controller())).splitlines()
+    ['phase look, arm -', 'estimate -']
     """
     parts = []
     if state.phase is not None:
