@@ -17,7 +17,7 @@ from course.layout import KIT_ROOT
 from course.models import roger as R
 from sim.reach import DEFAULT_GAINS, LookAndReach
 from sim.scenes import build
-from sim.viewer import GAIN_STEP, run_window
+from sim.viewer import GAIN_STEP, KEY_HELP, run_window
 from sim.viewer.chart import CHART_COLOURS
 from sim.viewer.panel import STRIP_COLOURS
 from sim.viewer.world import ESTIMATE_COLOUR, WorldView
@@ -304,3 +304,27 @@ def test_course_sim_says_when_the_record_file_cannot_be_written(tmp_path, capsys
     missing = tmp_path / "no-such-dir" / "s.csv"
     assert main(["sim", "roger", "--seconds", "0.04", "--record", str(missing)]) == 2
     assert "no-such-dir" in capsys.readouterr().err and not missing.exists()
+
+
+
+def test_lab7_tells_the_student_what_the_window_shows():
+    """The lab's paragraph on the window names the keys the window has, and its numbers are the window's."""
+    import argparse
+    import inspect
+    import json
+
+    from coursekit.commands import sim as command
+
+    cells = json.loads((KIT_ROOT / "solutions" / "lab7" / "lab7.ipynb").read_text(encoding="utf-8"))["cells"]
+    text = next("".join(c["source"]) for c in cells if "".join(c["source"]).startswith("**Roger's window.**"))
+    parser = argparse.ArgumentParser()
+    command.add_arguments(parser)
+    defaults = parser.parse_args(["roger"])
+    fps = inspect.signature(run_window).parameters["fps"].default
+    assert f"every {defaults.control_period} ms" in text and f"one row per {1000 // fps} ms" in text
+    assert f"by\n{GAIN_STEP:g}" in text or f"by {GAIN_STEP:g}" in text
+    for key, named in (("shift-click", "shift-click"), ("G:", "G switches"), ("E:", "E toggles"),
+                       ("space:", "space pauses"), ("R:", "R starts again"), ("Q:", "Q closes"),
+                       ("up/down: kp", "up and down arrows"), ("left/right: kd", "left and right")):
+        assert key in KEY_HELP and named in text, (key, named)
+    assert "--record" in text and "red: ball, blue: a hand" in text
