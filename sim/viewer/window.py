@@ -356,8 +356,8 @@ def run_window(build, make_controller, size=700, fps=50, max_frames=None, second
     on_frame : callable, optional
         ``on_frame(bench, screen)`` after each frame is drawn (tests read the state and post events).
     realtime : bool, optional
-        Pace frames to ``fps`` on the wall clock; by default yes, unless ``max_frames`` is given or
-        SDL's video driver is ``dummy`` (nobody watches).
+        Pace frames to ``fps`` on the wall clock; by default yes, unless ``max_frames`` is given, or
+        ``seconds`` with SDL's ``dummy`` video driver (a bounded run that nobody watches).
     panel : bool, optional
         Show the panel beside the world.
     **run_options
@@ -396,8 +396,8 @@ def run_window(build, make_controller, size=700, fps=50, max_frames=None, second
         if record is not None:
             log = bench.log = SessionLog(bench.scene.dof_names)
         pygame.display.set_caption(f"course sim {bench.scene.name}")
-        if realtime is None:
-            realtime = max_frames is None and pygame.display.get_driver() != "dummy"
+        if realtime is None:         # a bounded run nobody watches goes as fast as it can
+            realtime = max_frames is None and not (seconds is not None and pygame.display.get_driver() == "dummy")
         clock = pygame.time.Clock()
         frames = simulated = 0
         steps_per_frame = max(1, int(round(1.0 / (fps * bench.simulation.dt))))
