@@ -1,4 +1,4 @@
-"""Suite-wide rule: in CI (``CI`` set) a skipped test is a failure.
+"""Suite-wide rules: in CI (``CI`` set) a skipped test is a failure; the longest test files start first.
 
 A green run that skipped the sandbox or browser tests for a missing package proves nothing, so CI turns
 every skip (a ``skipif``, ``importorskip`` or ``pytest.skip``, at collection or at run time) into a failure
@@ -32,3 +32,16 @@ def pytest_runtest_makereport(item, call):
 def pytest_make_collect_report(collector):
     outcome = yield
     _fail_skip(outcome.get_result())
+
+
+#: The longest test files (minutes each, see ``make test``'s durations), started first: under
+#: ``--dist loadfile`` a long file that starts last keeps one core busy after the other is done.
+LONG_FIRST = ("tests/test_readme.py", "tests/autograder/test_term.py", "tests/autograder/test_student_bundle.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    def rank(item):
+        path = item.nodeid.split("::")[0]
+        return LONG_FIRST.index(path) if path in LONG_FIRST else len(LONG_FIRST)
+
+    items.sort(key=rank)  # stable: every other test keeps its order

@@ -57,9 +57,11 @@ def scratch_kit(tmp_path_factory):
     ignore = shutil.ignore_patterns(".venv", "build", "dist", ".git", "__pycache__", "*.egg-info", ".pytest_cache")
     shutil.copytree(ROOT, dest, ignore=ignore)
     (dest / ".venv").symlink_to(ROOT / ".venv")
-    # Chapters executed by tests/test_chapters.py (same sources, COURSE_FAST=1) are reused by the site build.
-    if (ROOT / "build" / "executed").is_dir():
-        shutil.copytree(ROOT / "build" / "executed", dest / "build" / "executed")
+    # The fingerprint cache of executed chapters is shared with the kit (same sources, COURSE_FAST=1):
+    # what tests/test_chapters.py has executed is reused by the demo's site build, and the other way round.
+    (ROOT / "build" / "executed").mkdir(parents=True, exist_ok=True)
+    (dest / "build").mkdir()
+    (dest / "build" / "executed").symlink_to(ROOT / "build" / "executed")
     return dest
 
 

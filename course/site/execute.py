@@ -117,7 +117,7 @@ def execute_notebook(path, timeout=300, cache_dir=None, refresh=False):
                    resources={"metadata": {"path": str(path.parent)}}).execute()
     if cached is not None and not _has_error(nb):
         cached.parent.mkdir(parents=True, exist_ok=True)
-        tmp = cached.with_suffix(".tmp")
+        tmp = cached.with_suffix(f".{os.getpid()}.tmp")  # two builds may store the same chapter at once
         nbformat.write(nb, tmp)
         os.replace(tmp, cached)  # atomic: a half-written cache entry is never read
     return nb
