@@ -3,7 +3,7 @@
 Modules
 -------
 ``scene``         the :class:`Scene` contract (``read``, ``actuate``, ``sense``, ``step``) and :class:`Sensors`
-``runner``        :func:`run` and :class:`Simulation`: fixed ``dt``, a control period, a latency in periods
+``simulation``    :func:`run` and :class:`Simulation`: fixed ``dt``, a control period, a latency in periods
 ``recorder``      :class:`Recorder`: reference, actual, error, torque of every DOF; CSV and plots
 ``controllers``   independent-joint :class:`~sim.controllers.PD`, :class:`~sim.controllers.ComputedTorquePD`
 ``direct_drive``  rotor J against a damper B
@@ -26,7 +26,7 @@ Example
 (500, 1)
 """
 from .recorder import Recorder
-from .runner import Simulation, run
+from .simulation import Simulation, run
 from .scene import Scene, Sensors
 
 __all__ = ["Recorder", "Simulation", "run", "Scene", "Sensors"]

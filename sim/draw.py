@@ -11,7 +11,7 @@ from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Circle
 
 from .bench import bench_state
-from .runner import Simulation
+from .simulation import Simulation
 
 __all__ = ["draw_scene", "draw_eye_strips", "draw_bench", "capture", "animate", "animation_html", "snapshot"]
 

@@ -37,7 +37,7 @@ def _builder(args):
 
 def _record_headless(scene, controller, seconds, path, options):
     """Run as the window would, a log row per 20 ms frame, and write the session CSV."""
-    from sim.runner import Simulation
+    from sim.simulation import Simulation
     from sim.session import SessionLog
 
     simulation = Simulation(scene, controller, **options)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import os
 
 from ..bench import bench_state
-from ..runner import Simulation
+from ..simulation import Simulation
 from ..session import SessionLog
 from .chart import draw_error_chart
 from .panel import draw_panel
