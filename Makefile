@@ -26,7 +26,7 @@ demo: system-demo $(STAMP)
 	MPLBACKEND=Agg $(PY) -m coursekit demo
 
 test: system-test $(STAMP)
-	MPLBACKEND=Agg $(PY) -m pytest -q -n 2 --dist loadfile --durations=30
+	MPLBACKEND=Agg $(PY) -m pytest -q -n 2 --dist loadfile --no-loadscope-reorder --durations=30
 
 check: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m coursekit check

@@ -35,7 +35,8 @@ def pytest_make_collect_report(collector):
 
 
 #: The longest test files (minutes each, see ``make test``'s durations), started first: under
-#: ``--dist loadfile`` a long file that starts last keeps one core busy after the other is done.
+#: ``--dist loadfile`` a long file that starts last keeps one core busy after the other is done
+#: (``make test`` passes ``--no-loadscope-reorder``, else xdist puts the files with most tests first).
 LONG_FIRST = ("tests/test_readme.py", "tests/autograder/test_term.py", "tests/autograder/test_student_bundle.py")
 
 

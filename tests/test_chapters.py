@@ -9,8 +9,10 @@ CHAPTERS = chapter_paths()
 @pytest.mark.parametrize("path", CHAPTERS, ids=[p.stem for p in CHAPTERS])
 def test_chapter_executes(path, monkeypatch):
     monkeypatch.setenv("COURSE_FAST", "1")  # chapters may shorten long sweeps under test
-    # Always a fresh run; a clean result is kept in the build cache, so the demo's site build reuses it.
-    nb = execute_notebook(path, timeout=180, cache_dir=CACHE_DIR, refresh=True)
+    # A clean run is kept in the build cache under the fingerprint of the chapter, the kit's sources, the lock
+    # and COURSE_FAST: the demo's site build and this test execute each chapter once between them (a fresh
+    # clone, as CI runs, starts with an empty cache; a failing run is never cached).
+    nb = execute_notebook(path, timeout=180, cache_dir=CACHE_DIR)
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []) if o.output_type == "error"]
     assert not errors, f"{path.name}: {errors[0]['ename']}: {errors[0]['evalue']}"
     figures = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])

@@ -177,3 +177,25 @@ def test_executed_chapters_are_reused_until_a_source_changes(tmp_path):
     assert printed() == first  # same sources: read from the cache, not run again
     write_notebook(nb_path, [markdown("# Random, edited"), code("import secrets\nprint(secrets.token_hex(8))")])
     assert printed() != first  # the notebook changed: executed afresh
+
+
+def test_two_builds_of_the_same_chapter_execute_it_once(tmp_path):
+    """The demo's site build and the chapter test may reach a chapter at the same time: one runs it."""
+    import multiprocessing
+
+    runs = tmp_path / "runs.txt"
+    nb_path = tmp_path / "chapters" / "01-slow.ipynb"
+    write_notebook(nb_path, [markdown("# Slow"), code(f"import time\nopen({str(runs)!r}, 'a').write('ran\\n')\n"
+                                                      "time.sleep(1.0)\nprint(time.time())")])
+    cache = tmp_path / "cache"
+    ctx = multiprocessing.get_context("fork")
+    with ctx.Pool(2) as pool:
+        outs = pool.starmap(_printed, [(nb_path, cache)] * 2)
+    assert runs.read_text().count("ran") == 1, "both builds executed the chapter"
+    assert outs[0] == outs[1]
+    assert execute_notebook(nb_path, cache_dir=cache, refresh=True).cells[1].outputs[0]["text"] != outs[0]
+    assert runs.read_text().count("ran") == 2  # refresh still executes
+
+
+def _printed(nb_path, cache):
+    return execute_notebook(nb_path, cache_dir=cache).cells[1].outputs[0]["text"]

@@ -5,6 +5,7 @@ tests only renders. An executed notebook is stored as ``build/executed/<stem>.<f
 """
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import os
 from pathlib import Path
@@ -83,6 +84,8 @@ def execute_notebook(path, timeout=300, cache_dir=None, refresh=False):
         so ``course build`` after ``make test`` only renders).
     refresh : bool
         Execute even when the cache has the notebook (the result still replaces the cache entry).
+        Two processes executing the same notebook with the same fingerprint take turns (a lock file
+        beside the entry); the second reuses the first one's result unless ``refresh`` is set.
 
     Returns
     -------
@@ -103,23 +106,35 @@ def execute_notebook(path, timeout=300, cache_dir=None, refresh=False):
     >>> execute_notebook(tmp / "demo.ipynb", cache_dir=tmp).cells[0].outputs[0].data["text/plain"]
     '2'
     """
-    from nbclient import NotebookClient
-
     path = Path(path)
     cached = _cache_path(path, cache_dir) if cache_dir else None
-    if cached is not None and cached.exists() and not refresh:
+    if cached is None:
+        return _execute(path, timeout)
+    if cached.exists() and not refresh:
         return nbformat.read(cached, as_version=4)
+    cached.parent.mkdir(parents=True, exist_ok=True)
+    with open(cached.with_suffix(".lock"), "a+") as lock:
+        # another build (a test, the demo) executing the same chapter: wait for it and reuse its result
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if cached.exists() and not refresh:
+            return nbformat.read(cached, as_version=4)
+        nb = _execute(path, timeout)
+        if not _has_error(nb):
+            tmp = cached.with_suffix(f".{os.getpid()}.tmp")
+            nbformat.write(nb, tmp)
+            os.replace(tmp, cached)  # atomic: a half-written cache entry is never read
+    return nb
+
+
+def _execute(path, timeout):
+    from nbclient import NotebookClient
+
     nb = nbformat.read(path, as_version=4)
     # The kernel inherits this; the inline backend turns figures into the image outputs the page shows.
     os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
     # The kernel's start-up warnings (e.g. about its loopback transport) would drown the progress bar.
     NotebookClient(nb, timeout=timeout, kernel_name="python3", extra_arguments=["--IPKernelApp.log_level=ERROR"],
                    resources={"metadata": {"path": str(path.parent)}}).execute()
-    if cached is not None and not _has_error(nb):
-        cached.parent.mkdir(parents=True, exist_ok=True)
-        tmp = cached.with_suffix(f".{os.getpid()}.tmp")  # two builds may store the same chapter at once
-        nbformat.write(nb, tmp)
-        os.replace(tmp, cached)  # atomic: a half-written cache entry is never read
     return nb
 
 
