@@ -7,7 +7,7 @@ import dataclasses
 import control as ct
 import numpy as np
 
-from course.models._linear import _as_gain_row, _closed_loop_matrix, _lqr_row, _propagate, _riccati
+from course.models._linear import _as_gain_row, _closed_loop_matrix, _lqr_row, _propagate, _riccati, stable_interval
 from course.models.flexible_joint.poles import (sort_poles, two_oscillator_coefficients,  # noqa: F401 (examples)
                                                 two_oscillator_poles)
 from course.models.sources import TABLE_12_1, TABLE_13_1_Q, TABLE_13_1_R  # noqa: F401 (examples)
@@ -508,22 +508,4 @@ class FlexibleJoint:
         def stable(v):
             return bool(self.with_parameters(**{parameter: float(v)}).closed_loop_poles(K).real.max() < 0)
 
-        def bisect(good, bad):
-            while abs(bad - good) > rtol * value:
-                mid = 0.5 * (good + bad)
-                good, bad = (mid, bad) if stable(mid) else (good, mid)
-            return good
-
-        def edge(direction, limit):
-            last, step = value, rtol * value
-            while True:
-                v = value + direction * step
-                if direction * (v - limit) >= 0:
-                    return float(limit) if stable(limit) else bisect(last, limit)
-                if not stable(v):
-                    return bisect(last, v)
-                last, step = v, 2.0 * step
-
-        if not stable(value):
-            return None
-        return edge(-1.0, lo_bound), edge(+1.0, hi_bound)
+        return stable_interval(stable, value, (lo_bound, hi_bound), rtol=rtol)
