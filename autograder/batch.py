@@ -268,34 +268,46 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
         (out / sub).mkdir(parents=True, exist_ok=True)
     for stale in list((out / "results").glob(_TMP_PREFIX + "*")) + list((out / "feedback").glob(_TMP_PREFIX + "*")):
         stale.unlink(missing_ok=True)
-    module = runner.load_checks(lab, root)
-    spec = gradebook.lab_cells(root, lab, module)
-    version = gradebook.lab_checks_version(root, lab, module)
-    results = load_results(out, lab)
     wanted = set(students or ())
     unknown = sorted(wanted - {sid for sid, _ in subs})
     if unknown:
         raise discovery.SubmissionLayoutError(f"no {lab} submission of {', '.join(unknown)} in {submissions}")
-    todo, reasons, planned = [], {}, {}
-    for sid, path in subs:
-        sha = resume.file_hash(path, cap)
-        stamp = resume.read_timestamp(path)
-        planned[sid] = (sha, stamp)
-        reason = resume.regrade_reason(results.get(sid), sha256=sha, timestamp=stamp, version=version,
-                                       forced=force or sid in wanted)
-        if reason is not None:
-            todo.append((sid, path))
-            reasons[reason] = reasons.get(reason, 0) + 1
-        note = discovery.notebook_warning(sid, path, lab)
-        if note:
-            log(f"{sid}: {note}")
-    grader = None
-    if todo and not scheduler:
-        from autograder.grading import Grader
+    early = None
+    if subs and not scheduler:
+        from autograder.grading import start_sandbox
 
-        # start the zygote first: its imports overlap with the preparation below
-        grader = Grader(lab, root, jobs=jobs, limits=limits, use_bwrap=use_bwrap, hide=[submissions, out]
-                        + ([course / d for d in ("gradebook.db", "autograded", "feedback")] if course else []))
+        # the zygote first: its imports (seconds) run while this process loads the checks and plans the work
+        early = start_sandbox(lab, root, use_bwrap=use_bwrap, hide=[submissions, out] + (
+            [course / d for d in ("gradebook.db", "autograded", "feedback")] if course else []))
+    try:
+        module = runner.load_checks(lab, root)
+        spec = gradebook.lab_cells(root, lab, module)
+        version = gradebook.lab_checks_version(root, lab, module)
+        results = load_results(out, lab)
+        todo, reasons, planned = [], {}, {}
+        for sid, path in subs:
+            sha = resume.file_hash(path, cap)
+            stamp = resume.read_timestamp(path)
+            planned[sid] = (sha, stamp)
+            reason = resume.regrade_reason(results.get(sid), sha256=sha, timestamp=stamp, version=version,
+                                           forced=force or sid in wanted)
+            if reason is not None:
+                todo.append((sid, path))
+                reasons[reason] = reasons.get(reason, 0) + 1
+            note = discovery.notebook_warning(sid, path, lab)
+            if note:
+                log(f"{sid}: {note}")
+        grader = None
+        if todo and early is not None:
+            from autograder.grading import Grader
+
+            grader = Grader(lab, root, jobs=jobs, limits=limits, sandbox=early, owns_sandbox=True)
+        elif early is not None:
+            early.close(now=True)  # every submission unchanged: nothing to grade
+    except BaseException:
+        if early is not None:
+            early.close(now=True)
+        raise
     skipped = len(subs) - len(todo)
     if skipped:
         log(f"resuming: {skipped} of {len(subs)} submissions unchanged since they were graded")

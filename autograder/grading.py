@@ -113,6 +113,29 @@ class RemoteStudent:
             raise framework.WrongType(name, str(exc)) from None
 
 
+def start_sandbox(lab, root, *, use_bwrap=None, hide=()):
+    """Start the sandbox (its zygote) that grades ``lab``: the lab's folder visible, the instructor's paths hidden.
+
+    Parameters
+    ----------
+    lab : str
+    root : Path
+        Course folder.
+    use_bwrap : bool or None, optional
+        ``None`` uses bubblewrap when installed.
+    hide : list of Path, optional
+        Folders hidden besides the instructor paths of :class:`~course.layout.CourseLayout`.
+
+    Returns
+    -------
+    autograder.sandbox.Sandbox
+        Started; its zygote imports the libraries in the background (``wait_ready`` waits for it).
+    """
+    root = Path(root).resolve()
+    hidden = CourseLayout(root).instructor_paths() + [Path(h) for h in hide]
+    return Sandbox(labs_dir=root / "labs" / lab, hide=hidden, use_bwrap=use_bwrap)
+
+
 class Grader:
     """Grades submissions of one lab in sandboxed children of one zygote.
 
@@ -131,15 +154,14 @@ class Grader:
     """
 
     def __init__(self, lab, root=None, *, jobs=None, limits=None, use_bwrap=None, hide=(), sandbox=None,
-                 slot_base=0):
+                 slot_base=0, owns_sandbox=None):
         self.lab = lab
         self.root = Path(root or runner.course_root()).resolve()
         self.limits = limits or Limits()
         self.jobs = max(1, int(jobs or os.cpu_count() or 1))
-        hide = CourseLayout(self.root).instructor_paths() + [Path(h) for h in hide]
-        self._owns_sandbox = sandbox is None
+        self._owns_sandbox = sandbox is None if owns_sandbox is None else bool(owns_sandbox)
         # the zygote starts first: its imports run while this process loads the checks
-        self.sandbox = sandbox or Sandbox(labs_dir=self.root / "labs" / lab, hide=hide, use_bwrap=use_bwrap)
+        self.sandbox = sandbox or start_sandbox(lab, self.root, use_bwrap=use_bwrap, hide=hide)
         try:
             self.module = runner.load_checks(lab, self.root)
         except BaseException:

@@ -13,6 +13,7 @@ from course import layout
 __all__ = [
     "course_root",
     "load_checks",
+    "check_module_path",
     "find_lab_of",
     "max_score",
 ]
@@ -24,6 +25,37 @@ def course_root():
 
 
 _MODULES = {}
+
+
+def check_module_path(lab, root=None):
+    """The path of ``lab``'s check module, without importing it (a quick test that the lab exists).
+
+    Parameters
+    ----------
+    lab : str
+    root : str or Path, optional
+        Course folder (default :func:`course_root`).
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    LookupError
+        When ``lab`` is not a lab name or has no check module.
+
+    Examples
+    --------
+    >>> check_module_path("lab1").name
+    'lab1.py'
+    """
+    if not re.fullmatch(r"[A-Za-z0-9_]+", lab or ""):
+        raise LookupError(f"not a lab name: {lab!r}")
+    path = layout.CourseLayout(root).check_module(lab)
+    if not path.is_file():
+        raise LookupError(f"no checks for {lab} (looked for {path})")
+    return path
 
 
 def load_checks(lab, root=None):
@@ -44,11 +76,7 @@ def load_checks(lab, root=None):
     LookupError
         When the lab has no check module.
     """
-    if not re.fullmatch(r"[A-Za-z0-9_]+", lab or ""):
-        raise LookupError(f"not a lab name: {lab!r}")
-    path = layout.CourseLayout(root).check_module(lab)
-    if not path.is_file():
-        raise LookupError(f"no checks for {lab} (looked for {path})")
+    path = check_module_path(lab, root)
     key = (str(path.resolve()), path.stat().st_mtime_ns)
     if key in _MODULES:
         return _MODULES[key]

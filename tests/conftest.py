@@ -1,4 +1,5 @@
-"""Suite-wide rules: in CI (``CI`` set) a skipped test is a failure; the longest test files start first.
+"""Suite-wide rules: in CI (``CI`` set) a skipped test is a failure; the longest test files start first; the
+summary lists the seconds each test file took (all workers), where CI time goes.
 
 A green run that skipped the sandbox or browser tests for a missing package proves nothing, so CI turns
 every skip (a ``skipif``, ``importorskip`` or ``pytest.skip``, at collection or at run time) into a failure
@@ -46,3 +47,21 @@ def pytest_collection_modifyitems(config, items):
         return LONG_FIRST.index(path) if path in LONG_FIRST else len(LONG_FIRST)
 
     items.sort(key=rank)  # stable: every other test keeps its order
+
+
+_FILE_SECONDS = {}
+
+
+def pytest_runtest_logreport(report):
+    # on the controller under xdist too: every phase's duration, summed per test file
+    path = report.nodeid.split("::")[0]
+    _FILE_SECONDS[path] = _FILE_SECONDS.get(path, 0.0) + getattr(report, "duration", 0.0)
+
+
+def pytest_terminal_summary(terminalreporter):
+    if not _FILE_SECONDS or hasattr(terminalreporter.config, "workerinput"):
+        return
+    total = sum(_FILE_SECONDS.values())
+    terminalreporter.write_sep("=", f"seconds per test file (all workers: {total:.0f} s), the 15 largest")
+    for path, seconds in sorted(_FILE_SECONDS.items(), key=lambda kv: -kv[1])[:15]:
+        terminalreporter.write_line(f"{seconds:8.1f} s  {path}")

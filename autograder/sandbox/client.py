@@ -109,13 +109,16 @@ class Sandbox:
             except OSError:
                 pass
 
-    def close(self):
+    def close(self, now=False):
+        """Stop the zygote: after the work it is doing, or at once with ``now`` (it was never needed)."""
         try:
             self._ctl.close()
         except OSError:
             pass
         if os.getpid() != self._owner:
             return
+        if now:
+            self.proc.kill()
         try:
             self.proc.wait(timeout=5)
         except subprocess.TimeoutExpired:

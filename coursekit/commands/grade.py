@@ -25,7 +25,7 @@ def add_arguments(parser):
 
 
 def run(args):
-    from autograder import batch, runner
+    from autograder import batch, registry, runner
     from autograder.sandbox import Limits, bwrap_path
 
     limits = Limits()
@@ -42,7 +42,7 @@ def run(args):
     from autograder import discovery, resume
 
     try:
-        runner.load_checks(args.lab, args.root)
+        registry.check_module_path(args.lab, args.root)  # the checks are imported while the zygote starts
     except LookupError as exc:
         labs = discovery.known_labs(args.root or runner.course_root())
         print(f"course grade: {exc}; the labs are: {', '.join(labs) or 'none'}")
