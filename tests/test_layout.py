@@ -69,7 +69,8 @@ def test_the_sandbox_and_the_grader_hide_the_layouts_paths(tmp_path):
     from autograder import grading, sandbox
 
     assert "instructor_paths()" in inspect.getsource(sandbox.Sandbox.__init__)
-    assert "instructor_paths()" in inspect.getsource(grading.Grader.__init__)
+    assert "instructor_paths()" in inspect.getsource(grading.start_sandbox)
+    assert "start_sandbox(" in inspect.getsource(grading.Grader.__init__)  # and the batch's early zygote
 
 
 def test_bundle_lists_name_real_files():
