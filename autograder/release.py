@@ -12,6 +12,8 @@ with ``@check(..., hidden=True)`` is removed from the check modules by an AST tr
 from __future__ import annotations
 
 import ast
+import contextlib
+import json
 import os
 import shutil
 import subprocess
@@ -23,7 +25,7 @@ import nbformat
 
 from course.layout import CourseLayout, natural_key
 
-__all__ = ["lab_names", "generate_lab", "public_checks_source", "release", "build_student_bundle",
+__all__ = ["lab_names", "generate_lab", "generate_labs", "public_checks_source", "release", "build_student_bundle",
            "student_readme", "STUDENT_MAKEFILE", "ReleaseError"]
 
 # kept importable under their old names; the one definition is course.layout.CourseLayout
@@ -71,11 +73,6 @@ def lab_names(root):
     return CourseLayout(root).lab_names()
 
 
-def _nbgrader_command():
-    exe = Path(sys.executable).with_name("nbgrader")
-    return [str(exe)] if exe.exists() else [sys.executable, "-m", "nbgrader"]
-
-
 def _normalise(path):
     """Rewrite a notebook without outputs in nbformat's stable JSON (sorted keys, fixed indent)."""
     nb = nbformat.read(path, as_version=4)
@@ -110,28 +107,97 @@ def generate_lab(lab, root, db=None):
     ReleaseError
         When nbgrader fails (its log is in the message).
     """
+    return generate_labs([lab], root, db)[lab]
+
+
+#: Run in one child process for all the labs of a release: nbgrader's start-up (about 3 s of imports)
+#: is paid once, not once per lab. Each lab gets its own scratch course and configuration.
+_WORKER = """
+import json, logging, os, sys
+logging.basicConfig(level=logging.WARNING, stream=sys.stderr, format="[%(name)s] %(levelname)s | %(message)s")
+from traitlets.config.loader import PyFileConfigLoader
+from nbgrader.coursedir import CourseDirectory
+from nbgrader.converters import GenerateAssignment
+for job in json.loads(sys.stdin.read()):
+    os.environ["NBGRADER_COURSE_ROOT"] = job["root"]  # read by the course's nbgrader_config.py
+    cfg = PyFileConfigLoader("nbgrader_config.py", path=os.getcwd()).load_config()
+    cfg.CourseDirectory.root = job["root"]
+    if job["db"]:
+        cfg.CourseDirectory.db_url = job["db"]
+    else:  # what nbgrader's --no-db flag sets
+        cfg.SaveCells.enabled = False
+        cfg.GenerateAssignment.no_database = True
+    cfg.BaseConverter.force = True
+    cfg.GenerateAssignment.create_assignment = True
+    coursedir = CourseDirectory(config=cfg)
+    coursedir.assignment_id = job["lab"]
+    app = GenerateAssignment(coursedir=coursedir, config=cfg, log=logging.getLogger("nbgrader"))
+    try:
+        app.start()
+    except BaseException as exc:
+        print(json.dumps({"lab": job["lab"], "error": f"{type(exc).__name__}: {exc}"}), flush=True)
+        sys.exit(1)
+    print(json.dumps({"lab": job["lab"], "error": None}), flush=True)
+"""
+
+
+def generate_labs(labs, root, db=None):
+    """Run nbgrader's ``generate_assignment`` for several labs in one child process; return their files.
+
+    Parameters
+    ----------
+    labs : list of str
+        Lab folder names under ``solutions/``.
+    root : Path
+        Course folder.
+    db : Path, optional
+        The course gradebook that records each lab (see :func:`generate_lab`); default: none.
+
+    Returns
+    -------
+    dict
+        ``{lab: {relative file name: bytes}}`` of each released lab folder (notebooks normalised).
+
+    Raises
+    ------
+    ReleaseError
+        When nbgrader fails on a lab (its log is in the message); no lab's files are returned then.
+    """
     root = Path(root)
     config_dir = CourseLayout.nbgrader_config_dir()
+    db_url = f"sqlite:///{Path(db).resolve()}" if db else None
     with tempfile.TemporaryDirectory(prefix="course-release-") as tmp:
         tmp = Path(tmp)
-        shutil.copytree(root / "solutions" / lab, tmp / "solutions" / lab, ignore=_IGNORE)
-        db_args = [f"--CourseDirectory.db_url=sqlite:///{Path(db).resolve()}"] if db else ["--no-db"]
-        cmd = _nbgrader_command() + ["generate_assignment", lab, f"--CourseDirectory.root={tmp}", *db_args,
-                                     "--force", "--log-level=WARN"]
+        jobs = []
+        for lab in labs:
+            scratch = tmp / lab  # one scratch course per lab, as nbgrader would have for each command
+            shutil.copytree(root / "solutions" / lab, scratch / "solutions" / lab, ignore=_IGNORE)
+            jobs.append({"lab": lab, "root": str(scratch), "db": db_url})
         # nbgrader runs its environment's `alembic` script when it creates a gradebook
         bindir = str(Path(sys.executable).parent)
-        env = dict(os.environ, NBGRADER_COURSE_ROOT=str(tmp), PATH=bindir + os.pathsep + os.environ.get("PATH", ""))
-        proc = subprocess.run(cmd, cwd=config_dir, env=env, capture_output=True, text=True)
-        out_dir = tmp / "labs" / lab
-        if proc.returncode != 0 or not out_dir.is_dir():
-            raise ReleaseError(f"nbgrader generate_assignment {lab} failed:\n{proc.stdout}\n{proc.stderr}")
-        files = {}
-        for path in sorted(out_dir.rglob("*")):
-            if path.is_dir() or "__pycache__" in path.parts or ".ipynb_checkpoints" in path.parts:
-                continue
-            rel = path.relative_to(out_dir).as_posix()
-            files[rel] = _normalise(path) if path.suffix == ".ipynb" else path.read_bytes()
-    return files
+        env = dict(os.environ, PATH=bindir + os.pathsep + os.environ.get("PATH", ""))
+        proc = subprocess.run([sys.executable, "-c", _WORKER], cwd=config_dir, env=env, input=json.dumps(jobs),
+                              capture_output=True, text=True)
+        done = {}
+        for line in proc.stdout.splitlines():
+            with contextlib.suppress(ValueError):
+                row = json.loads(line)
+                if isinstance(row, dict) and "lab" in row:
+                    done[row["lab"]] = row["error"]
+        out = {}
+        for lab in labs:
+            out_dir = tmp / lab / "labs" / lab
+            if proc.returncode != 0 or done.get(lab, "not run") is not None or not out_dir.is_dir():
+                why = done.get(lab) or "nbgrader did not finish it"
+                raise ReleaseError(f"nbgrader generate_assignment {lab} failed ({why}):\n{proc.stdout}\n{proc.stderr}")
+            files = {}
+            for path in sorted(out_dir.rglob("*")):
+                if path.is_dir() or "__pycache__" in path.parts or ".ipynb_checkpoints" in path.parts:
+                    continue
+                rel = path.relative_to(out_dir).as_posix()
+                files[rel] = _normalise(path) if path.suffix == ".ipynb" else path.read_bytes()
+            out[lab] = files
+    return out
 
 
 def _is_hidden_check(node):
@@ -415,7 +481,9 @@ def release(root, labs=None, *, labs_dir=None, dist=None, gradebook=None, log=pr
     for lab in labs:
         if not layout.is_lab(lab):
             raise ReleaseError(f"no instructor notebook for {lab!r} in {layout.solutions}")
-        files = generate_lab(lab, root, db)
+    generated = generate_labs(labs, root, db)  # every lab generated before any is written
+    for lab in labs:
+        files = generated[lab]
         target = labs_dir / lab
         if target.exists():
             shutil.rmtree(target)
