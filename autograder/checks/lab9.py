@@ -179,7 +179,10 @@ def limits(task):
     """The limits a correct PID meets on this arm: the reference controller's figures with a margin."""
     t, theta, _ = simulate(task, ref.pid_step)
     fig = response_figures(task, t, theta)
-    return {"overshoot": fig["overshoot"] + 2.0, "settling_time": 1.1 * fig["settling_time"] + 2 * TS}
+    # a slow, saturated arm may still be SS_TOL away at the end of a phase with the reference itself
+    # (1 id in 1,000 in the reference sweep): the error limit is then twice the reference's own
+    return {"overshoot": fig["overshoot"] + 2.0, "settling_time": 1.1 * fig["settling_time"] + 2 * TS,
+            "error": max(SS_TOL, 2.0 * abs(fig["error_before"]), 2.0 * abs(fig["error_after"]))}
 
 
 def _check_simulated(student, rng, hidden):
@@ -195,10 +198,10 @@ def _check_simulated(student, rng, hidden):
                 f"the torque reached {np.max(np.abs(u)):.4g} N m, beyond the limit u_max: return the limited u",
                 what=what, function="pid_step")
     fig = response_figures(task, t, theta)
-    expect_true(abs(fig["error_before"]) <= SS_TOL and abs(fig["error_after"]) <= SS_TOL,
+    expect_true(abs(fig["error_before"]) <= lim["error"] and abs(fig["error_after"]) <= lim["error"],
                 f"the error was {fig['error_before']:.3g} rad at t = {PHASE:g} s and {fig['error_after']:.3g} rad at "
-                f"t = {2 * PHASE:g} s (allowed: {SS_TOL:g} rad); integral action removes the error the load and the "
-                "disturbance leave", what=what, function="pid_step")
+                f"t = {2 * PHASE:g} s (allowed here: {lim['error']:.3g} rad); integral action removes the error the "
+                "load and the disturbance leave", what=what, function="pid_step")
     expect_true(fig["overshoot"] <= lim["overshoot"],
                 f"the step overshot by {fig['overshoot']:.2f} % (allowed here: {lim['overshoot']:.2f} %); a large "
                 "overshoot after a saturated rise is integrator windup: check the back-calculation term",

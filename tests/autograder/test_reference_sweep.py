@@ -14,7 +14,7 @@ from autograder import release
 ROOT = Path(__file__).resolve().parent.parent.parent
 
 #: ids for which a check once failed the reference (issue 14): lab 4's L = 0 motor with a pole above 1e4 rad/s
-REGRESSION_IDS = ["wcxmip58fu", "bz3gyo66u"]
+REGRESSION_IDS = ["wcxmip58fu", "bz3gyo66u", "xkqlto"]  # xkqlto: lab 9 reference 3 mrad at t = 2 s
 
 
 def _sweep_module():
