@@ -252,7 +252,8 @@ def rule_broken(function, message):
 
 def note_call(name):
     """Record that the running check called student function ``name`` (used by Student implementations)."""
-    _LAST_CALL.set(name)
+    if _CHECK_FUNCTIONS.get() is not None:  # outside a check (a test, a notebook) nothing may leak into messages
+        _LAST_CALL.set(name)
 
 
 @contextlib.contextmanager
