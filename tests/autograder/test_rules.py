@@ -161,6 +161,24 @@ def test_every_lab_declares_its_rules_for_its_graded_functions(lab):
     LabRules.of(module).validate()
 
 
+@pytest.mark.parametrize("lab", LABS)
+def test_the_lab_text_states_its_rules_where_the_task_is_set(lab):
+    """The released text forbids ``course.models``, and each per-function rule is stated in a text cell
+    that names the function and at least one of its forbidden callables (by its last name part)."""
+    import json
+
+    module = runner.load_checks(lab, ROOT)
+    cells = json.loads(CourseLayout(ROOT).released_notebook(lab).read_text())["cells"]
+    texts = ["".join(c["source"]) for c in cells if c["cell_type"] == "markdown"]
+    assert any("course.models" in t for t in texts), f"{lab}: no text cell states the course.models rule"
+    for function, patterns in module.FORBIDDEN_CALLS.items():
+        if function == "*":
+            continue
+        names = {p.rsplit(".", 1)[-1] for p in patterns}
+        assert any(f"`{function}" in t and any(n in t for n in names) for t in texts), \
+            f"{lab}: no text cell says what {function} may not call ({', '.join(patterns)})"
+
+
 def _graded_functions(module):
     names = []
     for fn in framework.checks_of(module):
