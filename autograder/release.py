@@ -23,7 +23,7 @@ from pathlib import Path
 
 import nbformat
 
-from course.layout import CourseLayout, natural_key
+from course.layout import KIT_ROOT, CourseLayout, natural_key
 
 __all__ = ["lab_names", "generate_lab", "generate_labs", "public_checks_source", "release", "build_student_bundle",
            "student_readme", "STUDENT_MAKEFILE", "ReleaseError"]
@@ -114,6 +114,9 @@ def generate_lab(lab, root, db=None):
 #: is paid once, not once per lab. Each lab gets its own scratch course and configuration.
 _WORKER = """
 import json, logging, os, sys
+sys.path.append(sys.argv[1])  # the kit, for its start-up helper only (nbgrader's own modules come first)
+from course.startup import skip_slow_imports
+skip_slow_imports()
 logging.basicConfig(level=logging.WARNING, stream=sys.stderr, format="[%(name)s] %(levelname)s | %(message)s")
 from traitlets.config.loader import PyFileConfigLoader
 from nbgrader.coursedir import CourseDirectory
@@ -176,7 +179,7 @@ def generate_labs(labs, root, db=None):
         # nbgrader runs its environment's `alembic` script when it creates a gradebook
         bindir = str(Path(sys.executable).parent)
         env = dict(os.environ, PATH=bindir + os.pathsep + os.environ.get("PATH", ""))
-        proc = subprocess.run([sys.executable, "-c", _WORKER], cwd=config_dir, env=env, input=json.dumps(jobs),
+        proc = subprocess.run([sys.executable, "-c", _WORKER, str(KIT_ROOT)], cwd=config_dir, env=env, input=json.dumps(jobs),
                               capture_output=True, text=True)
         done = {}
         for line in proc.stdout.splitlines():

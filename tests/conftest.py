@@ -10,6 +10,10 @@ import os
 
 import pytest
 
+from course.startup import skip_slow_imports
+
+skip_slow_imports()  # as in the kit's own processes: each worker saves 1.4 s importing nbformat
+
 IN_CI = bool(os.environ.get("CI"))
 
 

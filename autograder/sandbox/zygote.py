@@ -23,12 +23,8 @@ PRELOAD = ("numpy", "scipy", "scipy.signal", "scipy.linalg", "scipy.optimize", "
            "autograder.runner", "autograder.plain", "autograder.notebook")
 
 
-def zygote_main():
-    """Entry point of the zygote: pre-import, then fork a monitor per spawn request."""
-    ctl_fd, in_bwrap = int(sys.argv[1]), sys.argv[2] == "1"
-    _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)  # the grader died: so does the zygote (bwrap or not)
-    ctl = socket.socket(fileno=ctl_fd)
-    os.environ.setdefault("MPLBACKEND", "Agg")
+def _preload():
+    """Import and warm what every child needs (inherited, copy-on-write, by each fork)."""
     for name in PRELOAD:
         try:
             __import__(name)
@@ -56,6 +52,18 @@ def zygote_main():
                              b'"outputs": []}]}]}')
     except Exception:
         pass
+
+
+def zygote_main():
+    """Entry point of the zygote: pre-import, then fork a monitor per spawn request."""
+    ctl_fd, in_bwrap = int(sys.argv[1]), sys.argv[2] == "1"
+    _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)  # the grader died: so does the zygote (bwrap or not)
+    ctl = socket.socket(fileno=ctl_fd)
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    from course.startup import without_slow_imports
+
+    with without_slow_imports():   # the libraries skip it; a student's own import of it still works
+        _preload()
     gc.collect()
     gc.freeze()  # keep the imported heap shared with the children (copy-on-write)
     features = {"in_bwrap": in_bwrap, "uid": os.getuid()}
