@@ -1,7 +1,8 @@
 """Benchmark: ``course grade`` against real ``nbgrader autograde`` on the same 40 submissions per lab.
 
 The submissions are made from a released lab (correct, partly correct, wrong = one mutant,
-broken = a syntax error and a failing cell). Both graders grade all of them in this run; the
+broken = a syntax error and a failing cell). Both graders grade all of them in this run, each as
+its own command in a new process (``nbgrader autograde`` and ``course grade``, start-up included); the
 scores must agree submission by submission. Prints seconds per submission for each, the peak
 memory (PSS summed over every process of a ``course grade`` run: grader, workers, zygote and
 sandboxed children), and, as the last line, ``speedup_vs_nbgrader: X``. With ``--lab all`` (or
@@ -24,6 +25,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
+
+from course.startup import skip_slow_imports  # noqa: E402
+
+skip_slow_imports()  # run_course_grade grades in this process, as the `course grade` command would
 
 from autograder import batch, synth  # noqa: E402
 from autograder.sandbox import Limits, bwrap_path  # noqa: E402
@@ -136,10 +141,8 @@ class PeakPss:
 
 
 def run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, tag):
-    folder = work / f"submitted-{tag}"
-    for sid, _kind, data in subs:
-        (folder / sid / lab).mkdir(parents=True)
-        (folder / sid / lab / nb_name).write_bytes(data)
+    """Grade with ``batch.grade_batch`` in this process (for rules_cost.py, which switches the rules off here)."""
+    folder = _write_submissions(lab, nb_name, subs, work / f"submitted-{tag}")
     t0 = time.perf_counter()
     with PeakPss() as memory:
         summary = batch.grade_batch(lab, folder, work / f"course-grade-{tag}", root=root, jobs=jobs, limits=Limits(),
@@ -149,8 +152,36 @@ def run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, tag):
     return {sid: r["score"] for sid, r in res.items()}, seconds, {r["sandbox"] for r in res.values()}, memory
 
 
-def bench_lab(root, lab, n, jobs, use_bwrap):
-    """Grade ``n`` synthetic submissions of ``lab`` with both graders; return a result row (dict)."""
+def run_course_command(root, lab, nb_name, subs, work, jobs, use_bwrap, tag):
+    """Grade with the ``course grade`` command, a new process as an instructor runs it (its start-up counts)."""
+    folder = _write_submissions(lab, nb_name, subs, work / f"submitted-{tag}")
+    out = work / f"course-grade-{tag}"
+    argv = [sys.executable, "-m", "coursekit", "grade", lab, str(folder), "--out", str(out), "--jobs", str(jobs),
+            "--root", str(root), "--quiet"] + (["--no-bwrap"] if use_bwrap is False else [])
+    env = dict(os.environ, MPLBACKEND="Agg")
+    t0 = time.perf_counter()
+    with PeakPss() as memory:
+        proc = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True)
+    seconds = time.perf_counter() - t0
+    if proc.returncode != 0:
+        raise SystemExit(f"course grade {lab} failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+    rows = list(csv.DictReader(open(out / "grades.csv", newline="")))
+    return {r["student_id"]: float(r["score"]) for r in rows}, seconds, {r["sandbox"] for r in rows}, memory
+
+
+def _write_submissions(lab, nb_name, subs, folder):
+    for sid, _kind, data in subs:
+        (folder / sid / lab).mkdir(parents=True)
+        (folder / sid / lab / nb_name).write_bytes(data)
+    return folder
+
+
+def bench_lab(root, lab, n, jobs, use_bwrap, grade=run_course_command):
+    """Grade ``n`` synthetic submissions of ``lab`` with both graders; return a result row (dict).
+
+    ``grade`` is :func:`run_course_command` (the ``course grade`` command) unless the rules are
+    switched off for a measurement, which only works in this process (:func:`run_course_grade`).
+    """
     nb_name = next(iter(sorted((root / "labs" / lab).glob("*.ipynb")))).name
     subs = synth.standard_variants(root, lab, n)
     print(f"lab {lab} ({root}), {len(subs)} submissions, {jobs} jobs, bwrap: "
@@ -159,13 +190,13 @@ def bench_lab(root, lab, n, jobs, use_bwrap):
         work = Path(tmp)
         # course grade runs before and after nbgrader and the two times are averaged, so a change in
         # the machine's load during the run (shared CI machines) does not favour either grader
-        ours, t_before, sandboxes, mem1 = run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, "before")
+        ours, t_before, sandboxes, mem1 = grade(root, lab, nb_name, subs, work, jobs, use_bwrap, "before")
         print(f"  course grade (1)  : {t_before:7.1f} s total, {t_before / len(subs):6.3f} s/submission "
               f"(sandbox: {', '.join(sorted(sandboxes))}), peak PSS {mem1.peak_mb:.0f} MB "
               f"over {mem1.processes} processes", flush=True)
         theirs, t_theirs = run_nbgrader(root, lab, nb_name, subs, work)
         print(f"  nbgrader autograde: {t_theirs:7.1f} s total, {t_theirs / len(subs):6.3f} s/submission", flush=True)
-        again, t_after, _, mem2 = run_course_grade(root, lab, nb_name, subs, work, jobs, use_bwrap, "after")
+        again, t_after, _, mem2 = grade(root, lab, nb_name, subs, work, jobs, use_bwrap, "after")
         print(f"  course grade (2)  : {t_after:7.1f} s total, {t_after / len(subs):6.3f} s/submission, "
               f"peak PSS {mem2.peak_mb:.0f} MB", flush=True)
     t_ours = (t_before + t_after) / 2
@@ -210,7 +241,8 @@ def main(argv=None):
     else:
         labs = args.lab
     use_bwrap = False if args.no_bwrap else None
-    rows = [bench_lab(root, lab, args.n, args.jobs, use_bwrap) for lab in labs]
+    grade = run_course_grade if args.no_rules else run_course_command
+    rows = [bench_lab(root, lab, args.n, args.jobs, use_bwrap, grade) for lab in labs]
     print(f"load average: {open('/proc/loadavg').read().strip()}")
     print(f"{'lab':8s} {'subs':>4s} {'nbgrader s/sub':>14s} {'course s/sub':>12s} {'ratio':>6s} "
           f"{'scores':>8s} {'peak PSS MB':>11s}")
