@@ -101,8 +101,12 @@ class LabRules:
         return tuple(sorted(set(self._every).union(*self._per.values())))
 
     def validate(self):
-        """Resolve every name now; raise ``LookupError`` naming the first that does not exist."""
-        _Resolved(self.all_patterns())
+        """Look every name up now; raise ``LookupError`` naming the first that does not exist.
+
+        Only the names are looked up (the grader's process, which runs no student code, need not
+        load every submodule of a forbidden package; the sandbox resolves them in full)."""
+        for pattern in self.all_patterns():
+            _lookup(pattern)
 
     def __bool__(self):
         return bool(self._every or self._per)
@@ -126,6 +130,19 @@ def _import_prefix(pattern):
                 raise LookupError(f"{DECLARATION}: {pattern!r} does not exist") from None
         return obj
     raise LookupError(f"{DECLARATION}: no module for {pattern!r}")
+
+
+def _lookup(pattern):
+    """``(module, None)`` or ``(obj, its functions)`` for a declared name; ``LookupError`` when it names nothing."""
+    obj = _import_prefix(pattern)
+    if isinstance(obj, types.ModuleType):
+        if not getattr(obj, "__file__", None):
+            raise LookupError(f"{DECLARATION}: {pattern!r} is a module without a file")
+        return obj, None
+    functions = _functions_of(obj)
+    if not functions:
+        raise LookupError(f"{DECLARATION}: {pattern!r} is neither a module, a class nor a function")
+    return obj, functions
 
 
 def _import_all(package):
@@ -182,11 +199,9 @@ class _Resolved:
         self.keys = {}       # (realpath, first line, qualname) -> (pattern, shown name), survives reloads
         self.files = []      # (realpath prefix or file, module name, pattern)
         for pattern in patterns:
-            obj = _import_prefix(pattern)
-            if isinstance(obj, types.ModuleType):
-                path = getattr(obj, "__file__", None)
-                if not path:
-                    raise LookupError(f"{DECLARATION}: {pattern!r} is a module without a file")
+            obj, functions = _lookup(pattern)
+            if functions is None:
+                path = obj.__file__
                 if hasattr(obj, "__path__"):
                     _import_submodules(obj)
                 # code carries the path it was imported by; the resolved path covers a copy loaded by its real name
@@ -196,9 +211,6 @@ class _Resolved:
                     else:
                         self.files.append((variant, obj.__name__, pattern, False))
                 continue
-            functions = _functions_of(obj)
-            if not functions:
-                raise LookupError(f"{DECLARATION}: {pattern!r} is neither a module, a class nor a function")
             self.functions += functions
             for fn in functions:
                 code = fn.__code__

@@ -147,6 +147,22 @@ def test_a_declaration_that_names_nothing_fails_loudly():
         LabRules({"*": "course.models"})
 
 
+def test_validating_in_the_grader_looks_names_up_without_loading_whole_packages():
+    """The grader's process validates a lab's declaration; loading every submodule is the sandbox's job."""
+    import json
+    import subprocess
+    import sys
+
+    code = ("import sys, json, pkgutil, course.models\n"
+            "from autograder.rules import LabRules\n"
+            "every = {i.name for i in pkgutil.walk_packages(course.models.__path__, 'course.models.')}\n"
+            "LabRules({'*': ('course.models', 'course.models.two_link_arm.wrap_angle')}).validate()\n"
+            "print(json.dumps(sorted(every - set(sys.modules))))")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout), "validate() loaded every submodule of course.models"
+
+
 # --------------------------------------------------------------------------------------------
 # every lab
 # --------------------------------------------------------------------------------------------
