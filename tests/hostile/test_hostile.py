@@ -6,6 +6,7 @@ import json
 import os
 import socket
 import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -127,6 +128,11 @@ def test_nothing_outside_the_sandbox_changed(graded):
 
 
 def test_no_process_outlives_grading(graded):
+    # SIGKILLed children can take a moment to leave under load (another test grading on the other
+    # core): a process still there after 10 s has outlived grading
+    deadline = time.monotonic() + 10.0
+    while _sandbox_processes() and time.monotonic() < deadline:
+        time.sleep(0.1)
     assert _sandbox_processes() == []
 
 
