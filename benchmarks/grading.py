@@ -165,7 +165,8 @@ def run_course_command(root, lab, nb_name, subs, work, jobs, use_bwrap, tag):
     seconds = time.perf_counter() - t0
     if proc.returncode != 0:
         raise SystemExit(f"course grade {lab} failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
-    rows = list(csv.DictReader(open(out / "grades.csv", newline="")))
+    with open(out / "grades.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
     return {r["student_id"]: float(r["score"]) for r in rows}, seconds, {r["sandbox"] for r in rows}, memory
 
 

@@ -55,7 +55,7 @@ def test_no_notebook_schema_uses_a_format(version):
 
     def formats(node):
         if isinstance(node, dict):
-            found = [node["format"]] if isinstance(node.get("format"), str) and "type" in node else []
+            found = [node["format"]] if isinstance(node.get("format"), str) else []  # a property named "format" is a dict
             return found + [f for v in node.values() for f in formats(v)]
         if isinstance(node, list):
             return [f for v in node for f in formats(v)]
