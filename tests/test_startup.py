@@ -85,3 +85,82 @@ def test_after_the_block_a_student_can_still_import_it():
         "after = [importlib.import_module(n) is not None for n in %r]\n"
         "print(json.dumps(inside + after))" % (SLOW_OPTIONAL, SLOW_OPTIONAL))
     assert out == [True] * (2 * len(SLOW_OPTIONAL))
+
+
+_NOTE = "Array API Standard Support"  # the heading scipy's xp_capabilities appends to a docstring
+
+
+def test_without_the_helper_nbgrader_api_loads_the_server_extensions():
+    # the premise of defer_nbgrader_init: the day nbgrader's __init__ stops importing them, it can go
+    out = _python("import sys, json, nbgrader.api; print(json.dumps('nbgrader.server_extensions' in sys.modules))")
+    assert out is True
+
+
+def test_deferred_nbgrader_imports_its_submodules_without_the_extensions_and_loses_nothing(tmp_path):
+    out = _python(
+        "import sys, json\n"
+        "from course.startup import skip_slow_imports\n"
+        "skip_slow_imports()\n"
+        "import nbgrader.api, nbgrader.utils\n"
+        "from nbgrader.plugins import LateSubmissionPlugin\n"
+        "from autograder.gradebook import _use_inprocess_alembic_head\n"
+        "_use_inprocess_alembic_head()  # as course grade does (no alembic script on PATH here)\n"
+        "gb = nbgrader.api.Gradebook('sqlite:///%s')\n"
+        "gb.update_or_create_assignment('lab1'); gb.add_student('ada'); gb.db.commit()\n"
+        "before = 'nbgrader.server_extensions' in sys.modules\n"
+        "import nbgrader\n"
+        "points = nbgrader._jupyter_server_extension_points()\n"
+        "print(json.dumps([before, [s.id for s in gb.students], nbgrader.__version__, points,\n"
+        "                  'nbgrader.server_extensions' in sys.modules]))" % (tmp_path / "gradebook.db"))
+    import nbgrader
+
+    assert out == [False, ["ada"], nbgrader.__version__, [{"module": "nbgrader"}], True]
+
+
+def test_a_name_nbgrader_never_defines_is_still_an_attribute_error():
+    out = _python(
+        "import json\n"
+        "from course.startup import defer_nbgrader_init\n"
+        "assert defer_nbgrader_init()\n"
+        "import nbgrader\n"
+        "try:\n"
+        "    nbgrader.no_such_name; found = True\n"
+        "except AttributeError:\n"
+        "    found = False\n"
+        "print(json.dumps([found, hasattr(nbgrader, '__version__')]))")
+    assert out == [False, True]
+
+
+def test_without_the_helper_scipy_parses_docstrings_to_add_notes():
+    out = _python("import json, scipy.signal; print(json.dumps(%r in scipy.signal.lfilter.__doc__))" % _NOTE)
+    assert out is True
+
+
+def test_after_the_helper_scipy_keeps_its_docstrings_as_written_and_computes_the_same():
+    code = (
+        "import json, sys\n"
+        "%s"
+        "import numpy as np, scipy.signal, scipy.stats, control\n"
+        "y = scipy.signal.lfilter([1.0], [1.0, -0.5], np.ones(4))\n"
+        "t, s = control.step_response(control.tf([1], [1, 1]), np.linspace(0, 1, 3))\n"
+        "doc = scipy.signal.lfilter.__doc__\n"
+        "print(json.dumps([%r in doc, len(doc.split('Examples')[0]), y.tolist(), s.round(12).tolist(),\n"
+        "                  scipy.stats.norm.cdf(0.0)]))")
+    patched = _python(code % ("from course.startup import skip_slow_imports; skip_slow_imports()\n", _NOTE))
+    plain = _python(code % ("", _NOTE))
+    assert patched[0] is False and plain[0] is True
+    assert patched[2:] == plain[2:]
+    assert patched[1] > 500  # the docstring itself is kept (its text up to Examples), only the note is gone
+
+
+def test_the_scipy_hook_is_undone_after_the_zygote_block():
+    out = _python(
+        "import json, sys\n"
+        "from course.startup import without_slow_imports, _DocAsWritten\n"
+        "with without_slow_imports():\n"
+        "    import scipy.signal\n"
+        "    inside = scipy.signal.lfilter.__doc__\n"
+        "import scipy._lib._array_api as a\n"
+        "hooks = [type(f).__name__ for f in sys.meta_path if type(f).__name__ == '_AfterImport']\n"
+        "print(json.dumps([%r in inside, a.FunctionDoc is not _DocAsWritten, hooks]))" % _NOTE)
+    assert out == [False, True, []]
