@@ -23,6 +23,7 @@ __all__ = [
     "execute_cells",
     "execute_notebook",
     "call_function",
+    "figures_unarranged",
 ]
 
 
@@ -100,6 +101,51 @@ def _alarm(seconds):
         signal.signal(signal.SIGALRM, old)
 
 
+#: What a graded run leaves out of matplotlib: the layout pass and the window. Neither changes a
+#: value a function returns (the figure's artists and data stay), nobody sees a graded run's
+#: figures, and ``tight_layout`` alone is most of some labs' cell time (it draws every label to
+#: measure it). Saving a figure still writes the file: a cell may read it back.
+_PRESENTATION_ONLY = (("matplotlib.figure", "Figure", "tight_layout"), ("matplotlib.pyplot", None, "show"))
+
+
+@contextlib.contextmanager
+def figures_unarranged():
+    """Within the block, ``Figure.tight_layout`` and ``pyplot.show`` do nothing (see ``_PRESENTATION_ONLY``).
+
+    Used around a graded run's cells (in-process) and for a sandboxed child's whole life.
+    matplotlib not imported yet is imported here (the zygote has it loaded already).
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg"); import matplotlib.pyplot as plt
+    >>> fig, ax = plt.subplots()
+    >>> before = fig.subplotpars.left
+    >>> with figures_unarranged():
+    ...     fig.tight_layout()
+    ...     bool(fig.subplotpars.left == before)
+    True
+    >>> fig.tight_layout(); bool(fig.subplotpars.left == before)
+    False
+    >>> plt.close(fig)
+    """
+    import importlib
+
+    saved = []
+    try:
+        for module_name, owner_name, attr in _PRESENTATION_ONLY:
+            module = importlib.import_module(module_name)
+            owner = getattr(module, owner_name) if owner_name else module
+            saved.append((owner, attr, owner.__dict__[attr] if owner_name else getattr(owner, attr)))
+            setattr(owner, attr, _noop)
+    except (ImportError, AttributeError, KeyError):  # another matplotlib: run everything as written
+        pass
+    try:
+        yield
+    finally:
+        for owner, attr, original in reversed(saved):
+            setattr(owner, attr, original)
+
+
 def execute_cells(cells, namespace, *, cell_timeout=None, on_cell=None):
     """Execute cell sources in ``namespace``; a failing cell is recorded and the next one still runs.
 
@@ -153,14 +199,16 @@ def execute_cells(cells, namespace, *, cell_timeout=None, on_cell=None):
 def execute_notebook(nb, namespace=None, *, cell_timeout=None):
     """Execute a notebook's student cells headless; return ``(namespace, cell_errors)``.
 
-    Sets ``MPLBACKEND=Agg`` and the grading flag so ``check()`` cells do nothing.
+    Sets ``MPLBACKEND=Agg`` and the grading flag so ``check()`` cells do nothing; figures are
+    made but not laid out (:func:`figures_unarranged`).
     """
     os.environ.setdefault("MPLBACKEND", "Agg")
     ns = fresh_namespace() if namespace is None else namespace
     previous = os.environ.get(GRADING_FLAG)
     os.environ[GRADING_FLAG] = "1"
     try:
-        errors = execute_cells(student_cells(nb), ns, cell_timeout=cell_timeout)
+        with figures_unarranged():
+            errors = execute_cells(student_cells(nb), ns, cell_timeout=cell_timeout)
     finally:
         if previous is None:
             os.environ.pop(GRADING_FLAG, None)
@@ -175,7 +223,7 @@ def execute_notebook(nb, namespace=None, *, cell_timeout=None):
     return ns, errors
 
 
-def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, forbid=()):
+def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, forbid=(), fresh=False):
     """Call ``namespace[name](*args, **kwargs)`` and return ``("ok", plain_tree)`` or ``(kind, detail)``.
 
     The return value is encoded with :func:`autograder.plain.to_plain`; ``kind`` is one of
@@ -194,6 +242,9 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
         Follows the call; required for ``forbid`` to be enforced.
     forbid : iterable of str, optional
         Names the function may not call.
+    fresh : bool, optional
+        ``args`` and ``kwargs`` belong to nobody else (just decoded from plain data, as in the
+        sandbox): the function gets them without a defensive deep copy.
 
     Returns
     -------
@@ -206,8 +257,11 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
         return "missing", "define it in the notebook with exactly this name (and run its cell)."
     if not callable(fn):
         return "missing", f"the name {name} holds a {type(fn).__name__}, not a function."
-    args = copy.deepcopy(list(args))
-    kwargs = copy.deepcopy(dict(kwargs))
+    if fresh:
+        args, kwargs = list(args), dict(kwargs)
+    else:  # the caller's objects: a function that changes its input must not change them
+        args = copy.deepcopy(list(args))
+        kwargs = copy.deepcopy(dict(kwargs))
     try:
         before = plain.to_plain([args, kwargs])
     except plain.PlainError:

@@ -65,24 +65,40 @@ def _dispatch(workers, todo, record):
     lost = []
     lost_lock = threading.Lock()
 
+    def next_task():
+        try:
+            return tasks.get_nowait()
+        except _queue.Empty:
+            return None
+
     def drive(conn):
-        while True:
+        # the worker gets its next submission before this thread records the last result (files
+        # written with fsync, the feedback page): the worker never waits for the disk
+        current = next_task()
+        try:
+            conn.send(current)
+        except OSError:
+            if current is not None:
+                with lost_lock:
+                    lost.append(current[0])
+            return
+        while current is not None:
             try:
-                sid, path = tasks.get_nowait()
-            except _queue.Empty:
-                break
-            try:
-                conn.send((sid, path))
                 result = conn.recv()
             except (EOFError, OSError):
                 with lost_lock:
-                    lost.append(sid)
+                    lost.append(current[0])
                 return
-            record(result, sid)
-        try:
-            conn.send(None)
-        except OSError:
-            pass
+            following = next_task()
+            try:
+                conn.send(following)
+            except OSError:  # the worker died after its result: the next submission was not started
+                if following is not None:
+                    with lost_lock:
+                        lost.append(following[0])
+                following = None
+            record(result, current[0])
+            current = following
 
     threads = [threading.Thread(target=drive, args=(conn,), daemon=True) for _, conn in workers]
     for t in threads:

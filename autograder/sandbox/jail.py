@@ -248,13 +248,9 @@ def _student(data_fd, work, uid, limits, features):
     os.dup2(null, 0)
     os.dup2(out, 1)
     os.dup2(out, 2)
-    keep = {0, 1, 2, data_fd}
-    for fd in range(3, 1024):
-        if fd not in keep:
-            try:
-                os.close(fd)
-            except OSError:
-                pass
+    # every other descriptor the zygote's fork inherited (close_range: one system call, not a thousand)
+    os.closerange(3, data_fd)
+    os.closerange(data_fd + 1, 1024)
     os.environ.update(HOME=work, TMPDIR=work, MPLCONFIGDIR=os.path.join(work, ".mpl"))
     sock = socket.socket(fileno=data_fd)
     _serve(sock, features)

@@ -39,6 +39,9 @@ def _serve(sock, features):
         nb = None
     ns = runner.fresh_namespace()
     me = os.getpid()
+    # for the child's whole life (its cells and the calls after them): nobody sees its figures
+    figures = runner.figures_unarranged()
+    figures.__enter__()
     if nb is not None:
         cells = [(i, s) for i, s in runner.student_cells(nb) if i not in skip]
         errors = []
@@ -73,8 +76,9 @@ def _serve(sock, features):
         if len(forbid) != len(msg.get("forbid") or []):
             status, value = "check error", "the call names a rule that was not resolved at start"
         else:
+            # the arguments were just decoded: no other object shares them
             status, value = runner.call_function(ns, name, args, kwargs, float(msg.get("timeout") or 10),
-                                                 watcher=watcher, forbid=forbid)
+                                                 watcher=watcher, forbid=forbid, fresh=True)
         if os.getpid() != me:
             os._exit(0)
         reply = {"op": "result"}

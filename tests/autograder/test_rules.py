@@ -380,6 +380,14 @@ def test_an_input_changed_in_place_fails_with_a_message():
     assert status == "changed its input" and "argument x" in detail
     with pytest.raises(framework.ChangedInput):
         runner.NamespaceStudent(ns).call("grow", np.array([1.0]))
+    # the sandbox passes freshly decoded arguments without a copy: the change is still seen
+    status, detail = runner.call_function(ns, "grow", [np.array([1.0, 2.0])], {}, fresh=True)
+    assert status == "changed its input" and "argument x" in detail
+    status, detail = runner.call_function(ns, "scale", [{"k": 1.0}, 3.0], {}, fresh=True)
+    assert status == "changed its input" and "argument params in place" in detail
+    mine = [{"k": 1.0}, 3.0]
+    runner.call_function(ns, "scale", mine, {})
+    assert mine == [{"k": 1.0}, 3.0]  # without fresh, the caller's own objects are never touched
 
 
 def test_an_error_a_graded_function_raised_in_its_own_cell_reaches_its_checks():

@@ -1,0 +1,94 @@
+"""Tests of autograder.pool's dispatch: every submission is graded once or reported lost, never both.
+
+The workers here are forked processes running a stand-in for a grading worker's loop (the same
+protocol as ``pool._fork_workers``: a task or ``None`` in, a result out).
+"""
+import os
+import threading
+from multiprocessing import Pipe
+
+from autograder import pool
+
+
+def _fake_workers(count, die_on=(), started=None):
+    """Fork ``count`` workers; a worker exits without answering on a student id in ``die_on``.
+
+    ``started`` (a pipe's sending end) hears every student id a worker receives, as it receives it.
+    """
+    workers = []
+    for _ in range(count):
+        parent, child = Pipe()
+        pid = os.fork()
+        if pid == 0:
+            code = 0
+            try:
+                parent.close()
+                while True:
+                    task = child.recv()
+                    if task is None:
+                        break
+                    sid, path = task
+                    if started is not None:
+                        started.send(sid)
+                    if sid in die_on:
+                        os._exit(3)
+                    child.send({"student_id": sid, "score": float(path)})
+            except BaseException:
+                code = 1
+            finally:
+                os._exit(code)
+        child.close()
+        workers.append((pid, parent))
+    return workers
+
+
+def test_every_submission_is_recorded_once_under_its_own_id():
+    todo = [(f"s{i}", i) for i in range(12)]
+    recorded, lock = [], threading.Lock()
+
+    def record(result, sid):
+        with lock:
+            recorded.append((sid, result["student_id"], result["score"]))
+
+    lost = pool._dispatch(_fake_workers(2), todo, record)
+    assert lost == []
+    assert sorted(recorded) == sorted((sid, sid, float(i)) for sid, i in todo)
+
+
+def test_a_worker_that_dies_loses_only_the_submission_it_was_grading():
+    todo = [(f"s{i}", i) for i in range(10)]
+    recorded = []
+    lost = pool._dispatch(_fake_workers(2, die_on={"s3"}), todo,
+                          lambda result, sid: recorded.append(sid))
+    assert lost == ["s3"]
+    assert sorted(recorded) == sorted(sid for sid, _ in todo if sid != "s3")
+
+
+def test_when_every_worker_dies_the_rest_is_reported_lost_not_dropped():
+    todo = [(f"s{i}", i) for i in range(6)]
+    recorded = []
+    lost = pool._dispatch(_fake_workers(1, die_on={"s2"}), todo, lambda result, sid: recorded.append(sid))
+    assert recorded == ["s0", "s1"]
+    assert sorted(lost) == ["s2", "s3", "s4", "s5"]
+
+
+def test_the_worker_has_its_next_submission_while_the_last_result_is_recorded():
+    """Recording (files written with fsync) must not keep the worker waiting."""
+    heard, tell = Pipe(duplex=False)
+    todo = [("first", 1), ("second", 2)]
+    seen_during_record = []
+
+    def record(result, sid):
+        if sid == "first":
+            # the worker must already have received "second" while this result is being recorded
+            got = []
+            while heard.poll(30):
+                got.append(heard.recv())
+                if "second" in got:
+                    break
+            seen_during_record.extend(got)
+
+    workers = _fake_workers(1, started=tell)
+    lost = pool._dispatch(workers, todo, record)
+    assert lost == []
+    assert "second" in seen_during_record
