@@ -82,23 +82,34 @@ def _raising_function(exc):
     return None
 
 
+def _on_alarm(signum, frame):
+    raise _Timeout()
+
+
+def keep_alarm_handler():
+    """Install the SIGALRM handler of :func:`_alarm` for good (a sandboxed child: one per process).
+
+    Each limited call then only sets the timer; swapping the handler in and out costs more than
+    a short student function.
+    """
+    signal.signal(signal.SIGALRM, _on_alarm)
+
+
 @contextlib.contextmanager
 def _alarm(seconds):
     """Interrupt the block after ``seconds`` of wall time (main thread only; otherwise no limit)."""
     if not seconds or threading.current_thread() is not threading.main_thread():
         yield
         return
-
-    def on_alarm(signum, frame):
-        raise _Timeout()
-
-    old = signal.signal(signal.SIGALRM, on_alarm)
+    # installed for good (keep_alarm_handler) or by this block, and then put back afterwards
+    old = None if signal.getsignal(signal.SIGALRM) is _on_alarm else signal.signal(signal.SIGALRM, _on_alarm)
     signal.setitimer(signal.ITIMER_REAL, seconds)
     try:
         yield
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+        if old is not None:
+            signal.signal(signal.SIGALRM, old)
 
 
 #: What a graded run leaves out of matplotlib: the layout pass and the window. Neither changes a

@@ -42,6 +42,9 @@ def _serve(sock, features):
     # for the child's whole life (its cells and the calls after them): nobody sees its figures
     figures = runner.figures_unarranged()
     figures.__enter__()
+    from autograder.execution import keep_alarm_handler
+
+    keep_alarm_handler()
     if nb is not None:
         cells = [(i, s) for i, s in runner.student_cells(nb) if i not in skip]
         errors = []
