@@ -17,6 +17,8 @@ def _fork_workers(grader, lab, root, limits, load):
     from autograder.grading import Grader
     from autograder.sandbox import PR_SET_PDEATHSIG, _prctl
 
+    import gc
+
     workers = []
     for i in range(grader.jobs):
         parent_conn, child_conn = Pipe()
@@ -27,6 +29,9 @@ def _fork_workers(grader, lab, root, limits, load):
             code = 0
             try:
                 _prctl(PR_SET_PDEATHSIG, 9)
+                # what this worker inherited stays out of its collector's walks, which would
+                # write to (and so copy) every inherited page
+                gc.freeze()
                 parent_conn.close()
                 for _, other in workers:
                     other.close()
