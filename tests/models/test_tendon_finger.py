@@ -374,6 +374,52 @@ def test_sampled_delayed_loop_tracks_continuous_loop(finger):
     assert moved(a) > moved(b)
 
 
+def _simulate_with_solve_ivp(ctrl, t_final, reference, link_locked, delay_samples=1):
+    """The sampled, delayed loop integrated sample by sample with scipy's solve_ivp (RK45), the first step the
+    whole sample: the independent method behind simulate's own stepper."""
+    fg, T = ctrl.finger, tf.CONTROL_DELAY
+    m, n = fg.m, fg.n
+    law = ctrl.motor_torque_for_forces if link_locked else ctrl.motor_torque_for_position
+    x = ctrl.equilibrium()
+    pending, xs = [law(x, reference(0.0))] * delay_samples, [x]
+    ts = np.arange(int(round(t_final / T)) + 1) * T
+    for k in range(ts.size - 1):
+        pending.append(law(x, reference(ts[k])))
+        tau = pending.pop(0)
+
+        def rhs(t, z):
+            thdd, qdd = fg.accelerations(z[:m], z[m:m + n], z[m + n:2 * m + n], z[2 * m + n:], tau)
+            if link_locked:
+                return np.concatenate([z[m + n:2 * m + n], np.zeros(n), thdd, np.zeros(n)])
+            return np.concatenate([z[m + n:], thdd, qdd])
+        x = scipy.integrate.solve_ivp(rhs, (ts[k], ts[k + 1]), x, rtol=1e-6, atol=1e-9,
+                                      first_step=ts[k + 1] - ts[k]).y[:, -1]
+        xs.append(x)
+    return np.array(xs)
+
+
+@pytest.mark.parametrize("link_locked, delay", [(True, 1), (False, 1), (False, 2)])
+def test_sampled_simulation_steps_as_solve_ivp_does(finger, link_locked, delay):
+    ctrl = _ctrl(finger, omega=60.0 if link_locked else 1000.0)
+    ref = ((lambda t: np.array([20.0, 20.0]) + (12.0 if t >= 1e-3 else 0.0)) if link_locked
+           else (lambda t: np.array([0.2 if t >= 1e-3 else 0.0])))
+    out = tf.simulate(ctrl, 0.01, ref, mode="force" if link_locked else "position", link_locked=link_locked,
+                      delay_samples=delay)
+    expected = _simulate_with_solve_ivp(ctrl, 0.01, ref, link_locked, delay)
+    assert out.x.shape == expected.shape
+    # the same steps, so the same numbers up to rounding (each state column relative to its own size)
+    scale = np.abs(expected).max(axis=0) + 1e-300
+    assert np.abs(out.x - expected).max(axis=0) / scale == pytest.approx(0.0, abs=1e-11)
+    assert np.ptp(out.x[:, 0]) > 1e-4       # the step moved the motors
+
+
+def test_sampled_simulation_fails_loudly_when_it_diverges(finger):
+    ctrl = _ctrl(finger)
+    x0 = ctrl.equilibrium() + np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])   # joint far off the motors: huge stretch
+    with pytest.raises((FloatingPointError, RuntimeError)), np.errstate(all="ignore"):
+        tf.simulate(ctrl, 0.01, lambda t: np.array([0.0]), x0=x0, delay_samples=2)
+
+
 def test_frequency_response_is_one_at_dc_and_matches_a_simulated_sine(finger):
     ctrl = _ctrl(finger)
     assert abs(tf.frequency_response(ctrl, [1e-6])[0]) == pytest.approx(1.0, rel=1e-4)

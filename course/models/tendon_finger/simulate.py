@@ -35,6 +35,80 @@ def _rhs(finger, tau, link_locked):
     return f
 
 
+def _held_torque_rhs(finger, link_locked):
+    """``f(x, tau)``: the state derivative of :meth:`TendonFinger.accelerations`, for a torque held over a sample.
+
+    The same equations as :func:`_rhs` with the finger's arrays read once, so a call costs a few
+    numpy operations (the sampled simulation makes about seven calls per sample).
+    """
+    m, n = finger.m, finger.n
+    r, P, law = finger.pulley, finger.coupling, finger.tendon
+    B, d, c, v = finger.motor_inertia, finger.motor_viscous, finger.motor_coulomb, finger.coulomb_velocity
+    M, Dq = finger.link_inertia, finger.link_viscous
+    out = np.zeros(2 * (m + n))
+
+    def f(x, tau):
+        theta, q, theta_dot, q_dot = x[:m], x[m:m + n], x[m + n:2 * m + n], x[2 * m + n:]
+        force = law.force(r * theta - P @ q)
+        out[:m] = theta_dot
+        out[m + n:2 * m + n] = (tau - r * force - (d * theta_dot + c * np.tanh(theta_dot / v))) / B
+        if not link_locked:     # a locked link keeps q' = q'' = 0
+            out[m:m + n] = q_dot
+            out[2 * m + n:] = np.linalg.solve(M, P.T @ force - Dq * q_dot)
+        return out.copy()
+    return f
+
+
+#: The Dormand-Prince 5(4) pair and step-size rules of scipy's ``RK45`` (the method ``solve_ivp`` uses by default).
+_RK = scipy.integrate.RK45
+_SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
+
+
+def _rk45_hold(f, tau, x, t0, t1, rtol, atol):
+    """The state at ``t1`` of ``x' = f(x, tau)`` from ``x`` at ``t0``, stepped exactly as ``solve_ivp`` does.
+
+    ``solve_ivp(..., method="RK45", first_step=t1 - t0)`` per sample costs about 0.2 ms of set-up
+    alone; this loop takes the same steps (same tableau, error norm and step-size control, so the
+    same numbers up to rounding) without it. A step that shrinks below scipy's smallest raises
+    instead of returning a truncated state.
+    """
+    A, Bw, C, Ew = _RK.A, _RK.B, _RK.C, _RK.E
+    stages = _RK.n_stages
+    exponent = -1.0 / (_RK.error_estimator_order + 1)
+    K = np.empty((stages + 1, x.size))
+    y, t = x, t0
+    fy = f(y, tau)
+    h_abs = t1 - t0
+    while t < t1:
+        min_step = 10 * abs(np.nextafter(t, np.inf) - t)
+        h_abs = max(h_abs, min_step)
+        rejected = False
+        while True:
+            if h_abs < min_step:
+                raise RuntimeError(f"the finger's integration step fell below {min_step:.3g} s at t = {t:.6g} s")
+            t_new = min(t + h_abs, t1)
+            h = t_new - t
+            h_abs = abs(h)
+            K[0] = fy
+            for s in range(1, stages):
+                K[s] = f(y + (K[:s].T @ A[s, :s]) * h, tau)
+            y_new = y + h * (K[:-1].T @ Bw)
+            f_new = f(y_new, tau)
+            K[-1] = f_new
+            scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
+            err = np.linalg.norm((K.T @ Ew) * h / scale) / np.sqrt(y.size)
+            if err < 1:
+                factor = _MAX_FACTOR if err == 0 else min(_MAX_FACTOR, _SAFETY * err ** exponent)
+                h_abs *= min(1.0, factor) if rejected else factor
+                break
+            if not np.isfinite(err):
+                raise FloatingPointError(f"the finger's state is not finite at t = {t:.6g} s (the simulation diverged)")
+            h_abs *= max(_MIN_FACTOR, _SAFETY * err ** exponent)
+            rejected = True
+        t, y, fy = t_new, y_new, f_new
+    return y
+
+
 def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CONTROL_DELAY,
              delay_samples=1, link_locked=False, rtol=1e-6, atol=1e-9, law=None):
     """Simulate the finger under ``ctrl`` with a sample-and-hold controller and a control delay.
@@ -104,15 +178,15 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
         ts = np.arange(steps + 1) * sample_time
         xs = np.empty((steps + 1, x.size))
         taus = np.zeros((steps + 1, m))
+        held = _held_torque_rhs(fg, link_locked)
+        x = np.asarray(x, float)
         pending = [law(x, reference(0.0))] * delay_samples  # as if the controller had run before t = 0
         xs[0] = x
         for k in range(steps):
             pending.append(law(x, reference(ts[k])))
             tau = pending.pop(0)
             taus[k] = tau
-            sol = scipy.integrate.solve_ivp(_rhs(fg, tau, link_locked), (ts[k], ts[k + 1]), x, rtol=rtol, atol=atol,
-                                            first_step=ts[k + 1] - ts[k])
-            x = sol.y[:, -1]
+            x = _rk45_hold(held, np.asarray(tau, float), x, ts[k], ts[k + 1], rtol, atol)
             xs[k + 1] = x
         taus[-1] = taus[-2] if steps else taus[-1]
     refs = np.array([np.atleast_1d(reference(t)) for t in ts])
