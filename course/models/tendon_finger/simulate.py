@@ -36,48 +36,52 @@ def _rhs(finger, tau, link_locked):
 
 
 def _held_torque_rhs(finger, link_locked):
-    """``f(x, tau)``: the state derivative of :meth:`TendonFinger.accelerations`, for a torque held over a sample.
+    """``f(x, tau, out)``: writes the state derivative of :meth:`TendonFinger.accelerations` into ``out``.
 
-    The same equations as :func:`_rhs` with the finger's arrays read once, so a call costs a few
-    numpy operations (the sampled simulation makes about seven calls per sample).
+    The same equations as :func:`_rhs` for a torque held over a sample, with the finger's arrays
+    read once and no array allocated for the result (the sampled simulation makes about seven
+    calls per sample).
     """
     m, n = finger.m, finger.n
     r, P, law = finger.pulley, finger.coupling, finger.tendon
     B, d, c, v = finger.motor_inertia, finger.motor_viscous, finger.motor_coulomb, finger.coulomb_velocity
     M, Dq = finger.link_inertia, finger.link_viscous
-    out = np.zeros(2 * (m + n))
 
-    def f(x, tau):
+    def f(x, tau, out):
         theta, q, theta_dot, q_dot = x[:m], x[m:m + n], x[m + n:2 * m + n], x[2 * m + n:]
         force = law.force(r * theta - P @ q)
         out[:m] = theta_dot
         out[m + n:2 * m + n] = (tau - r * force - (d * theta_dot + c * np.tanh(theta_dot / v))) / B
-        if not link_locked:     # a locked link keeps q' = q'' = 0
+        if link_locked:     # a locked link keeps q' = q'' = 0
+            out[m:m + n] = 0.0
+            out[2 * m + n:] = 0.0
+        else:
             out[m:m + n] = q_dot
             out[2 * m + n:] = np.linalg.solve(M, P.T @ force - Dq * q_dot)
-        return out.copy()
     return f
 
 
 #: The Dormand-Prince 5(4) pair and step-size rules of scipy's ``RK45`` (the method ``solve_ivp`` uses by default).
 _RK = scipy.integrate.RK45
+_STAGES = _RK.n_stages
+_A_ROWS = [np.array(_RK.A[s, :s]) for s in range(_STAGES)]
+_B, _E = np.array(_RK.B), np.array(_RK.E)
+_EXPONENT = -1.0 / (_RK.error_estimator_order + 1)
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 
 
 def _rk45_hold(f, tau, x, t0, t1, rtol, atol):
-    """The state at ``t1`` of ``x' = f(x, tau)`` from ``x`` at ``t0``, stepped exactly as ``solve_ivp`` does.
+    """The state at ``t1`` of ``x' = f(x, tau)`` from ``x`` at ``t0``, stepped as ``solve_ivp`` does.
 
     ``solve_ivp(..., method="RK45", first_step=t1 - t0)`` per sample costs about 0.2 ms of set-up
     alone; this loop takes the same steps (same tableau, error norm and step-size control, so the
-    same numbers up to rounding) without it. A step that shrinks below scipy's smallest raises
-    instead of returning a truncated state.
+    same numbers up to rounding) without it. A step that shrinks below scipy's smallest, or a state
+    that stops being finite, raises instead of returning a truncated state.
     """
-    A, Bw, C, Ew = _RK.A, _RK.B, _RK.C, _RK.E
-    stages = _RK.n_stages
-    exponent = -1.0 / (_RK.error_estimator_order + 1)
-    K = np.empty((stages + 1, x.size))
+    K = np.empty((_STAGES + 1, x.size))
+    root_size = np.sqrt(x.size)
     y, t = x, t0
-    fy = f(y, tau)
+    f(y, tau, K[0])
     h_abs = t1 - t0
     while t < t1:
         min_step = 10 * abs(np.nextafter(t, np.inf) - t)
@@ -89,23 +93,23 @@ def _rk45_hold(f, tau, x, t0, t1, rtol, atol):
             t_new = min(t + h_abs, t1)
             h = t_new - t
             h_abs = abs(h)
-            K[0] = fy
-            for s in range(1, stages):
-                K[s] = f(y + (K[:s].T @ A[s, :s]) * h, tau)
-            y_new = y + h * (K[:-1].T @ Bw)
-            f_new = f(y_new, tau)
-            K[-1] = f_new
+            for s in range(1, _STAGES):
+                f(y + (_A_ROWS[s] @ K[:s]) * h, tau, K[s])
+            y_new = y + h * (_B @ K[:-1])
+            f(y_new, tau, K[-1])
             scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
-            err = np.linalg.norm((K.T @ Ew) * h / scale) / np.sqrt(y.size)
+            e = (_E @ K) * h / scale
+            err = np.sqrt(e @ e) / root_size
             if err < 1:
-                factor = _MAX_FACTOR if err == 0 else min(_MAX_FACTOR, _SAFETY * err ** exponent)
+                factor = _MAX_FACTOR if err == 0 else min(_MAX_FACTOR, _SAFETY * err ** _EXPONENT)
                 h_abs *= min(1.0, factor) if rejected else factor
                 break
             if not np.isfinite(err):
                 raise FloatingPointError(f"the finger's state is not finite at t = {t:.6g} s (the simulation diverged)")
-            h_abs *= max(_MIN_FACTOR, _SAFETY * err ** exponent)
+            h_abs *= max(_MIN_FACTOR, _SAFETY * err ** _EXPONENT)
             rejected = True
-        t, y, fy = t_new, y_new, f_new
+        t, y = t_new, y_new
+        K[0] = K[-1]    # first-same-as-last: the next step starts from f(y_new)
     return y
 
 
