@@ -243,25 +243,38 @@ def test_tendon_forces_hidden(student, rng):
 # D. is the singular-perturbation assumption valid?
 # ---------------------------------------------------------------------------------------------
 
+_SP_ORDER = ("A_closed", "fast_poles", "M", "Kp_imp", "Kd_imp", "D_q", "spectral_radius")
+
+
 def _sp_case(ctrl):
-    """The arrays part D is given for a controller, and the kit's verdict inputs."""
+    """The arrays part D is given for a controller (the kit's verdict inputs), and its pretension.
+
+    Computed once per controller and reused by every call on it (the sampled spectral radius, a
+    matrix exponential, is the dear part).
+    """
     fg = ctrl.finger
     return {"A_closed": tf.closed_loop_matrix(ctrl), "fast_poles": tf.boundary_layer_poles(ctrl),
             "M": float(fg.link_inertia[0, 0]), "Kp_imp": float(ctrl.Kp_imp), "Kd_imp": float(ctrl.Kd_imp),
-            "D_q": float(fg.link_viscous[0]), "spectral_radius": tf.sampled_spectral_radius(ctrl)}
+            "D_q": float(fg.link_viscous[0]), "spectral_radius": tf.sampled_spectral_radius(ctrl),
+            "pretension": float(ctrl.pretension)}
 
 
-def _check_sp(student, ctrl, min_ratio=tf.SP_MIN_RATIO, max_error=tf.SP_MAX_ERROR):
-    a = _sp_case(ctrl)
-    order = ("A_closed", "fast_poles", "M", "Kp_imp", "Kd_imp", "D_q", "spectral_radius")
-    inputs = dict(a, A_closed=f"6x6 matrix (pretension {ctrl.pretension:.1f} N)",
+def _sp_verdict(a, min_ratio=tf.SP_MIN_RATIO, max_error=tf.SP_MAX_ERROR):
+    """The kit's verdict on a case: ``tf.singular_perturbation_holds`` of its controller, from the same arrays."""
+    return tf.singular_perturbation_test(*[a[k] for k in _SP_ORDER], min_ratio=min_ratio, max_error=max_error)
+
+
+def _check_sp(student, a, min_ratio=tf.SP_MIN_RATIO, max_error=tf.SP_MAX_ERROR):
+    order = _SP_ORDER
+    inputs = {k: a[k] for k in order}
+    inputs.update(A_closed=f"6x6 matrix (pretension {a['pretension']:.1f} N)",
                   fast_poles=np.round(a["fast_poles"], 1), min_ratio=min_ratio, max_error=max_error)
     got = student.call("singular_perturbation_holds", *[a[k] for k in order], min_ratio, max_error)
     if not (isinstance(got, (tuple, list)) and len(got) == 3):
         fail("expected a triple (holds, error, ratio)", what="singular-perturbation verdict", inputs=inputs,
              function="singular_perturbation_holds")
     holds, error, ratio = got
-    ok, info = tf.singular_perturbation_test(*[a[k] for k in order], min_ratio=min_ratio, max_error=max_error)
+    ok, info = _sp_verdict(a, min_ratio, max_error)
     expect_close(error, info["error"], rtol=1e-6, atol=1e-12,
                  what="slow-pole error: for each reduced-model pole p, the distance to the nearest of the 2 slowest "
                       "closed-loop poles, divided by |p|; the largest of these",
@@ -297,22 +310,22 @@ def _unstable_controller(rng):
 
 @check("singular_perturbation_holds", points=1)
 def test_sp_public(student, rng):
-    ctrl = _stable_controller(rng)
-    ok, info = tf.singular_perturbation_holds(ctrl)
+    case = _sp_case(_stable_controller(rng))
+    ok, info = _sp_verdict(case)
     # thresholds just either side of this loop's error and ratio: each condition alone decides one verdict
-    _check_sp(student, ctrl, min_ratio=0.5 * info["ratio"], max_error=1.25 * info["error"])   # holds
-    _check_sp(student, ctrl, min_ratio=0.5 * info["ratio"], max_error=0.8 * info["error"])    # error too large
-    _check_sp(student, ctrl)                                                                    # the chapter's
+    _check_sp(student, case, min_ratio=0.5 * info["ratio"], max_error=1.25 * info["error"])   # holds
+    _check_sp(student, case, min_ratio=0.5 * info["ratio"], max_error=0.8 * info["error"])    # error too large
+    _check_sp(student, case)                                                                    # the chapter's
 
 
 @check("singular_perturbation_holds", points=2, hidden=True)
 def test_sp_hidden(student, rng):
-    ctrl = _stable_controller(rng)
-    ok, info = tf.singular_perturbation_holds(ctrl)
-    _check_sp(student, ctrl, min_ratio=1.25 * info["ratio"], max_error=2.0 * info["error"])   # scales too close
+    case = _sp_case(_stable_controller(rng))
+    ok, info = _sp_verdict(case)
+    _check_sp(student, case, min_ratio=1.25 * info["ratio"], max_error=2.0 * info["error"])   # scales too close
     # error and ratio pass, the delayed loop does not
-    bad = _unstable_controller(rng)
-    ok, info = tf.singular_perturbation_holds(bad)   # spectral radius > 1 over the whole drawn range (tests)
+    bad = _sp_case(_unstable_controller(rng))
+    ok, info = _sp_verdict(bad)   # spectral radius > 1 over the whole drawn range (tests)
     _check_sp(student, bad, min_ratio=0.5 * info["ratio"], max_error=2.0 * info["error"])
     # the two tendons tuned to different bandwidths and an over-damped impedance: the fast poles and the reduced
     # poles each have different magnitudes, so "smallest" and "largest" in the ratio matter
@@ -322,12 +335,12 @@ def test_sp_hidden(student, rng):
     Kpi, Kdi = tf.impedance_gains(fg, float(rng.uniform(2e-3, 6e-3)), float(rng.uniform(1.5, 2.5)))
     mixed = tf.FingerController(fg, np.array([Kp1[0], Kp2[1]]), np.array([Kd1[0], Kd2[1]]), Kpi, Kdi,
                                 pretension=float(rng.uniform(5.0, 30.0)))
-    _check_sp(student, mixed)
+    _check_sp(student, _sp_case(mixed))
     # the same gains at a soft and a stiff pretension, with the chapter's thresholds
     base = _controller(rng)
     for p in (8.0, 55.0):
-        _check_sp(student, tf.FingerController(base.finger, base.Kp, base.Kd, base.Kp_imp, base.Kd_imp,
-                                               pretension=p))
+        _check_sp(student, _sp_case(tf.FingerController(base.finger, base.Kp, base.Kd, base.Kp_imp, base.Kd_imp,
+                                                        pretension=p)))
 
 
 # ---------------------------------------------------------------------------------------------
