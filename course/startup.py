@@ -17,6 +17,11 @@ Three costs, each paid by every process that imports nbformat, nbgrader or scipy
   scipy.signal and scipy.stats). :func:`skip_scipy_doc_notes` leaves the docstrings as written;
   no code of the kit or of the libraries reads that table.
 
+:func:`one_blas_thread` is about running, not importing: the kit's processes do linear algebra
+on matrices of a few rows, where OpenBLAS's thread pool costs more than it gives (an 8 x 8
+``expm`` took 28 ms with it on a busy machine, 25 us without), and ``course grade`` already runs
+one process per core.
+
 ``tests/test_startup.py`` checks each premise and that nothing is lost.
 """
 from __future__ import annotations
@@ -28,7 +33,7 @@ import importlib.util
 import sys
 
 __all__ = ["SLOW_OPTIONAL", "skip_slow_imports", "without_slow_imports", "defer_nbgrader_init",
-           "skip_scipy_doc_notes"]
+           "skip_scipy_doc_notes", "one_blas_thread", "BLAS_THREAD_VARIABLES"]
 
 #: Modules whose import costs more than the kit uses of them (a ``None`` entry in ``sys.modules``
 #: makes ``import`` raise ImportError, which their importers handle).
@@ -237,3 +242,32 @@ def skip_scipy_doc_notes():
     hook = _AfterImport(SCIPY_NOTES_MODULE, _drop_notes)
     sys.meta_path.insert(0, hook)
     return hook
+
+
+#: The variables the BLAS libraries numpy may load read for their thread count, at load time.
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def one_blas_thread():
+    """Ask numpy's BLAS for one thread in this process and its children, unless the user chose.
+
+    Takes effect only before numpy is imported (the libraries read the variables when they load);
+    a variable already set is left as it is.
+
+    Returns
+    -------
+    bool
+        True when numpy was not imported yet (the setting applies to this process too).
+
+    Examples
+    --------
+    >>> import os
+    >>> _ = one_blas_thread()
+    >>> all(os.environ.get(name) for name in BLAS_THREAD_VARIABLES)
+    True
+    """
+    import os
+
+    for name in BLAS_THREAD_VARIABLES:
+        os.environ.setdefault(name, "1")
+    return "numpy" not in sys.modules

@@ -65,9 +65,10 @@ def main(argv=None):
     int
         Process exit status.
     """
-    from course.startup import skip_slow_imports
+    from course.startup import one_blas_thread, skip_slow_imports
 
     skip_slow_imports()   # this process runs no student code: jsonschema's IRI grammar costs 1.4 s here
+    one_blas_thread()     # small matrices, one process per core: a BLAS thread pool only adds contention
     argv = list(sys.argv[1:] if argv is None else argv)
     commands = available_commands()
     # only the chosen command's arguments are built: building them may import heavy modules

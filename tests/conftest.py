@@ -10,9 +10,10 @@ import os
 
 import pytest
 
-from course.startup import skip_slow_imports
+from course.startup import one_blas_thread, skip_slow_imports
 
 skip_slow_imports()  # as in the kit's own processes: each worker saves 1.4 s importing nbformat
+one_blas_thread()  # as `course` does: two test workers on two cores, small matrices
 
 IN_CI = bool(os.environ.get("CI"))
 

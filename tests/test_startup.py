@@ -164,3 +164,28 @@ def test_the_scipy_hook_is_undone_after_the_zygote_block():
         "hooks = [type(f).__name__ for f in sys.meta_path if type(f).__name__ == '_AfterImport']\n"
         "print(json.dumps([%r in inside, a.FunctionDoc is not _DocAsWritten, hooks]))" % _NOTE)
     assert out == [False, True, []]
+
+
+def test_the_command_line_asks_for_one_blas_thread_before_numpy_loads():
+    out = _python(
+        "import sys, json, os, contextlib, io\n"
+        "for name in ('OPENBLAS_NUM_THREADS', 'OMP_NUM_THREADS', 'MKL_NUM_THREADS'):\n"
+        "    os.environ.pop(name, None)\n"
+        "from coursekit.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()), contextlib.suppress(SystemExit):\n"
+        "    main(['--help'])\n"
+        "before = 'numpy' in sys.modules\n"
+        "import numpy, numpy.linalg\n"
+        "numpy.linalg.inv(numpy.eye(3) * 2.0)\n"
+        "print(json.dumps([before, os.environ['OPENBLAS_NUM_THREADS'], os.environ['OMP_NUM_THREADS']]))")
+    assert out == [False, "1", "1"]
+
+
+def test_a_thread_count_the_user_set_is_kept():
+    out = _python(
+        "import os, json\n"
+        "os.environ['OPENBLAS_NUM_THREADS'] = '2'\n"
+        "from course.startup import one_blas_thread\n"
+        "took = one_blas_thread()\n"
+        "print(json.dumps([took, os.environ['OPENBLAS_NUM_THREADS'], os.environ['MKL_NUM_THREADS']]))")
+    assert out == [True, "2", "1"]
