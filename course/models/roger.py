@@ -225,6 +225,40 @@ def torque_limiter(stall_torque=STALL_TORQUE, no_load_speed=NO_LOAD_SPEED):
             # inside the line: as commanded; beyond the no-load speed: nothing; else the line's value
             append(tau if -limit <= tau <= limit else 0.0 if limit <= 0.0 else limit if tau > 0.0 else -limit)
         return out
+    if len(stall_torque) == 6:
+        return _six_limits(stall_torque, slopes, limits)
+    return limits
+
+
+_SEQUENCES = (list, tuple)
+
+
+def _six_limits(stall_torque, slopes, general):
+    """Roger's six motors: the loop of :func:`torque_limiter` written out (the simulator calls it every step).
+
+    The same expression per motor as ``general``, which takes any other length.
+    """
+    s0, s1, s2, s3, s4, s5 = stall_torque
+    k0, k1, k2, k3, k4, k5 = slopes
+
+    def limits(torques, speeds):
+        if not (type(torques) in _SEQUENCES and type(speeds) in _SEQUENCES and len(torques) == len(speeds) == 6):
+            return general(torques, speeds)  # another length, an array or an iterator: the loop
+        t0, t1, t2, t3, t4, t5 = torques
+        w0, w1, w2, w3, w4, w5 = speeds
+        m = s0 - k0 * abs(w0) if t0 * w0 > 0.0 else s0
+        u0 = t0 if -m <= t0 <= m else 0.0 if m <= 0.0 else m if t0 > 0.0 else -m
+        m = s1 - k1 * abs(w1) if t1 * w1 > 0.0 else s1
+        u1 = t1 if -m <= t1 <= m else 0.0 if m <= 0.0 else m if t1 > 0.0 else -m
+        m = s2 - k2 * abs(w2) if t2 * w2 > 0.0 else s2
+        u2 = t2 if -m <= t2 <= m else 0.0 if m <= 0.0 else m if t2 > 0.0 else -m
+        m = s3 - k3 * abs(w3) if t3 * w3 > 0.0 else s3
+        u3 = t3 if -m <= t3 <= m else 0.0 if m <= 0.0 else m if t3 > 0.0 else -m
+        m = s4 - k4 * abs(w4) if t4 * w4 > 0.0 else s4
+        u4 = t4 if -m <= t4 <= m else 0.0 if m <= 0.0 else m if t4 > 0.0 else -m
+        m = s5 - k5 * abs(w5) if t5 * w5 > 0.0 else s5
+        u5 = t5 if -m <= t5 <= m else 0.0 if m <= 0.0 else m if t5 > 0.0 else -m
+        return [u0, u1, u2, u3, u4, u5]
     return limits
 
 

@@ -126,3 +126,30 @@ def test_chapter_12_range_error_against_a_monte_carlo_of_triangulate():
     assert (hi - lo) / 2 == pytest.approx(propagated, rel=0.04)
     small = np.array([R.triangulate(math.atan2(-b, 1.0) + el / 20, math.atan2(b, 1.0) + er / 20)[0] for el, er in noise])
     assert small.std() == pytest.approx(propagated / 20, rel=0.02)
+
+
+def test_the_written_out_six_motor_limiter_equals_the_loop_on_every_branch():
+    """torque_limiter's fast path for six motors computes exactly what the general loop does."""
+    import random
+
+    from course.models import roger as R
+
+    fast = R.torque_limiter()
+    loop = R.torque_limiter(tuple(R.STALL_TORQUE) + (1.0,), tuple(R.NO_LOAD_SPEED) + (1.0,))
+    rng = random.Random(7)
+    specials = [0.0, -0.0, 1e-12, -1e-12]
+    for _ in range(20000):
+        tau = [rng.choice(specials) if rng.random() < 0.1 else rng.uniform(-60, 60) for _ in range(6)]
+        omega = [rng.choice(specials) if rng.random() < 0.1 else rng.uniform(-40, 40) for _ in range(6)]
+        assert fast(tau, omega) == loop(tau + [0.0], omega + [0.0])[:6]
+    # beyond the no-load speed along the motion the motor gives nothing; against the motion, the stall torque
+    free = R.NO_LOAD_SPEED[2]
+    assert fast([5.0] * 6, [2 * free] * 6)[2] == 0.0
+    assert fast([-1e3] * 6, [2 * free] * 6)[2] == -R.STALL_TORQUE[2]
+    # arrays, tuples and other lengths take the loop and agree
+    import numpy as np
+
+    tau, omega = [3.0, -2.0, 50.0, -50.0, 0.5, 9.0], [1.0, 2.0, -3.0, 4.0, 5.0, -6.0]
+    assert fast(tuple(tau), tuple(omega)) == fast(tau, omega) == [float(v) for v in fast(np.array(tau), np.array(omega))]
+    assert fast(iter(tau), iter(omega)) == fast(tau, omega)
+    assert len(fast(tau + [1.0], omega + [1.0])) == 6
