@@ -13,6 +13,7 @@ phases and phase margins in degrees; the phase margin of a crossover is ``angle(
 """
 from __future__ import annotations
 
+import cmath
 import math
 from typing import NamedTuple
 
@@ -258,6 +259,32 @@ def _collect(pms, wgc, dms, gms, wpc):
     return Margins(float(gm), float(pm), float(wp), float(wg), float(dm))
 
 
+def _pointwise(num, den, delay):
+    """``w -> L(j w)`` for one frequency at a time, as :func:`evaluate` (Horner's rule, highest power first).
+
+    The root finders of :func:`loop_margins` evaluate the loop a few thousand times; plain complex
+    arithmetic costs a microsecond a value where :func:`evaluate` on an array of one costs about twenty.
+    """
+    n = [float(c) for c in _poly(num, "num")]
+    d = [float(c) for c in _poly(den, "den")]
+    if not (math.isfinite(delay) and delay >= 0):
+        raise ValueError(f"expected a finite delay >= 0, got {delay!r}")
+    delay = float(delay)
+
+    def at(w):
+        s = 1j * float(w)
+        pn = pd = 0j
+        for c in n:
+            pn = pn * s + c
+        for c in d:
+            pd = pd * s + c
+        if pd == 0:
+            return complex(evaluate(n, d, w, delay))        # on a pole: inf or nan, as evaluate gives
+        return pn / pd * cmath.exp(-s * delay)
+
+    return at
+
+
 def loop_margins(num, den, delay=0.0, omega=None):
     """Return the margins of ``num/den * exp(-s delay)``, located on the exact response.
 
@@ -303,10 +330,11 @@ def loop_margins(num, den, delay=0.0, omega=None):
             return float(omega[i] if abs(f_lo) <= abs(f_hi) else omega[i + 1])
         return math.exp(optimize.brentq(lambda x: f(math.exp(x)), lo, hi, xtol=1e-14, rtol=1e-13))
 
+    at = _pointwise(num, den, delay)
     pms, dms, wgc = [], [], []
     for i in _bracket_crossings(omega, logmag):
-        w = solve(lambda x: math.log(abs(complex(evaluate(num, den, x, delay)))), i)
-        pm = _pm(evaluate(num, den, w, delay))
+        w = solve(lambda x: math.log(abs(at(x))), i)
+        pm = _pm(at(w))
         pms.append(pm)
         wgc.append(w)
         dms.append(math.radians(pm) / w if pm > 0 else 0.0)
@@ -314,8 +342,8 @@ def loop_margins(num, den, delay=0.0, omega=None):
     for k in range(int(np.floor(phase.min() / 360.0)) - 1, int(np.ceil(phase.max() / 360.0)) + 1):
         for i in _bracket_crossings(omega, phase - (-180.0 + 360.0 * k)):
             # on a -180 crossing the imaginary part of L changes sign; solve on it directly
-            w = solve(lambda x: complex(evaluate(num, den, x, delay)).imag, i)
-            gms.append(1.0 / abs(complex(evaluate(num, den, w, delay))))
+            w = solve(lambda x: at(x).imag, i)
+            gms.append(1.0 / abs(at(w)))
             wpc.append(w)
     return _collect(pms, wgc, dms, gms, wpc)
 
@@ -636,39 +664,83 @@ def delayed_step_response(num, den, delay, t_final, dt=None, blowup=1e6):
         dt = delay / N
     steps = int(math.ceil(t_final / dt))
     t = np.arange(steps + 1) * dt
-    y = np.full(steps + 1, np.nan)
     if N == 0:
         # no delay: the closed loop x' = (A - B C) x + B is an ordinary LTI system
         Acl = A - np.outer(B, C)
         M = np.zeros((n + 1, n + 1))
         M[:n, :n], M[:n, n] = Acl * dt, B * dt
         E = linalg.expm(M)
-        Phi, gamma = E[:n, :n], E[:n, n]
-        x = np.zeros(n)
-        for k in range(steps + 1):
-            y[k] = C @ x
-            if abs(y[k]) > blowup:
-                y[k + 1:] = np.nan
-                break
-            x = Phi @ x + gamma
-        return TimeResponse(t, y)
-    # first-order hold of the delayed input u(t) = e(t - delay): exact for u linear over a step
-    M = np.zeros((n + 2, n + 2))
-    M[:n, :n], M[:n, n], M[n, n + 1] = A * dt, B * dt, 1.0
-    E = linalg.expm(M)
-    Phi, gamma0, gamma1 = E[:n, :n], E[:n, n], E[:n, n + 1]       # u(t_k + s) = u_k + (s/dt)(u_k+1 - u_k)
-    e = np.zeros(steps + 1)
-    x = np.zeros(n)
-    for k in range(steps + 1):
-        y[k] = C @ x
-        e[k] = 1.0 - y[k]
-        if abs(y[k]) > blowup:
-            y[k + 1:] = np.nan
-            break
-        if k == steps:
-            break
-        # nothing was sent before the loop started: u = 0 on every step that ends at or before t = delay
-        u0 = e[k - N] if k >= N else 0.0
-        u1 = e[k + 1 - N] if k >= N else 0.0
-        x = Phi @ x + gamma0 * u0 + gamma1 * (u1 - u0)
+        y = _advance(E[:n, :n], E[:n, n][:, None], C, steps, 0, blowup)
+    else:
+        # first-order hold of the delayed input u(t) = e(t - delay): exact for u linear over a step
+        M = np.zeros((n + 2, n + 2))
+        M[:n, :n], M[:n, n], M[n, n + 1] = A * dt, B * dt, 1.0
+        E = linalg.expm(M)
+        Phi, gamma0, gamma1 = E[:n, :n], E[:n, n], E[:n, n + 1]   # u(t_k + s) = u_k + (s/dt)(u_k+1 - u_k)
+        y = _advance(Phi, np.column_stack([gamma0 - gamma1, gamma1]), C, steps, N, blowup)
     return TimeResponse(t, y)
+
+
+def _advance(Phi, Gam, C, steps, N, blowup, block=256):
+    """Output ``y_k = C x_k``, ``k = 0..steps``, of ``x_k+1 = Phi x_k + Gam @ (input of step k)``, ``x_0 = 0``.
+
+    With ``N = 0`` the input of every step is 1 (``Gam`` has one column). With a delay of ``N >= 1`` steps it
+    is ``(e_k-N, e_k+1-N)`` with ``e = 1 - y`` (two columns), and 0 on the first ``N`` steps. Nothing
+    that a step needs is more than ``N`` steps newer than the step, so ``m <= N`` steps at a time are one
+    matrix product: ``y`` over the block is ``Cp @ x + H @ (the inputs of the block)`` with
+    ``Cp = [C Phi^j]`` and ``H`` the block's impulse responses (a Python loop per step costs about 100
+    times more). ``y`` is ``nan`` after the first value above ``blowup`` in magnitude.
+    """
+    n = Phi.shape[0]
+    y = np.full(steps + 1, np.nan)
+    m = max(1, min(block, N if N else block, steps))
+    P = np.empty((m + 1, n, n))                         # P[j] = Phi^j
+    P[0] = np.eye(n)
+    for j in range(m):
+        P[j + 1] = Phi @ P[j]
+    Cp = C @ P                                          # C Phi^j, j = 0..m
+    h = Cp @ Gam                                        # (m + 1, columns): C Phi^j Gam
+    r, c = np.arange(m)[:, None], np.arange(m + 1)[None, :]
+    if N == 0:
+        # y_kb+j = C Phi^j x_kb + sum_{l<j} C Phi^l gamma
+        s = np.cumsum(h[:m, 0])
+        PN, GN = P[m], P[:m].sum(axis=0) @ Gam[:, 0]
+        x, kb, y[0] = np.zeros(n), 0, 0.0
+        while kb < steps:
+            q = min(m, steps - kb)
+            yb = Cp[1:q + 1] @ x + s[:q]
+            if _stop(y, yb, kb, blowup):
+                return y
+            x, kb = PN @ x + GN, kb + q
+        return y
+    # step k takes e_k-N (weight Gam[:, 0]) and e_k+1-N (Gam[:, 1]); column c of the block's inputs is e_kb-N+c
+    lag0, lag1 = r - c, r + 1 - c
+    H = np.where(lag0 >= 0, h[np.clip(lag0, 0, m), 0], 0.0) + np.where((c >= 1) & (lag1 >= 0),
+                                                                       h[np.clip(lag1, 0, m), 1], 0.0)
+    cols = np.arange(m + 1)
+    G = np.where(cols <= m - 1, 1.0, 0.0) * (P[np.clip(m - 1 - cols, 0, m)] @ Gam[:, 0]).T \
+        + np.where(cols >= 1, 1.0, 0.0) * (P[np.clip(m - cols, 0, m)] @ Gam[:, 1]).T
+    y[:min(N, steps) + 1] = 0.0                          # nothing was sent before t = delay
+    e = 1.0 - y
+    x, kb = np.zeros(n), N
+    while kb < steps:
+        q = min(m, steps - kb)
+        seg = e[kb - N:kb - N + q + 1]
+        yb = Cp[1:q + 1] @ x + H[:q, :q + 1] @ seg
+        if _stop(y, yb, kb, blowup):
+            return y
+        e[kb + 1:kb + q + 1] = 1.0 - yb
+        if q == m:                                      # the state after a short last block is not needed
+            x = P[m] @ x + G @ seg
+        kb += q
+    return y
+
+
+def _stop(y, yb, kb, blowup):
+    """Store a block's outputs after ``y[kb]``; True (the rest left ``nan``) once one exceeds ``blowup``."""
+    over = np.flatnonzero(np.abs(yb) > blowup)
+    if over.size:
+        y[kb + 1:kb + 2 + over[0]] = yb[:over[0] + 1]
+        return True
+    y[kb + 1:kb + 1 + yb.size] = yb
+    return False

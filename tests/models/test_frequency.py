@@ -138,6 +138,60 @@ def test_delayed_step_against_latency_integrator():
         assert np.max(np.abs(np.interp(tt, t, y) - x)) < 1e-4, t0
 
 
+def _step_by_step(num, den, delay, t_final, dt, blowup=1e6):
+    """The recursion of fr.delayed_step_response one step at a time (exact exponentials, first-order hold)."""
+    from scipy import linalg
+    num, den = np.trim_zeros(np.asarray(num, float), "f"), np.trim_zeros(np.asarray(den, float), "f")
+    n = den.size - 1
+    A = np.zeros((n, n))
+    A[0, :] = -den[1:] / den[0]
+    A[1:, :-1] = np.eye(n - 1)
+    B, C = np.eye(n)[0], np.zeros(n)
+    C[n - num.size:] = num / den[0]
+    N = int(math.ceil(delay / dt - 1e-9))
+    dt = delay / N if N else dt
+    steps = int(math.ceil(t_final / dt))
+    M = np.zeros((n + 2, n + 2))
+    M[:n, :n], M[:n, n], M[n, n + 1] = (A - (0 if N else np.outer(B, C))) * dt, B * dt, 1.0
+    E = linalg.expm(M)
+    y, e, x = np.full(steps + 1, np.nan), np.zeros(steps + 1), np.zeros(n)
+    for k in range(steps + 1):
+        y[k] = C @ x
+        e[k] = 1.0 - y[k]
+        if abs(y[k]) > blowup or k == steps:
+            break
+        if N == 0:
+            x = E[:n, :n] @ x + E[:n, n]
+        else:
+            u0, u1 = (e[k - N], e[k + 1 - N]) if k >= N else (0.0, 0.0)
+            x = E[:n, :n] @ x + E[:n, n] * u0 + E[:n, n + 1] * (u1 - u0)
+    return y
+
+
+@pytest.mark.parametrize("num, den, delay, t_final, dt", [
+    ([0.5], [1, 2, 0], 1.0, 30.0, None),               # the arm: blocks of N = 100 steps
+    ([0.5], [1, 3, 2, 0], 0.0, 40.0, None),            # no delay
+    ([7.0], [1, 3, 2, 0], 0.0, 40.0, None),            # no delay, unstable: stops at the blow-up
+    ([20.0], [1, 1, 0], 2.0, 100.0, None),             # delayed and unstable: stops at the blow-up
+    ([2.0, 3.0], [1, 4, 1, 0], 0.3, 20.0, 0.3 / 700),  # N = 700 steps, longer than a block
+    ([0.5], [1, 2, 0], 5.0, 3.0, None),                # the run ends before the delay does
+])
+def test_delayed_step_blocks_match_step_by_step(num, den, delay, t_final, dt):
+    t, y = fr.delayed_step_response(num, den, delay, t_final, dt=dt)
+    ref = _step_by_step(num, den, delay, t_final, t[1] - t[0])
+    assert y.shape == ref.shape
+    assert np.array_equal(np.isnan(y), np.isnan(ref))
+    ok = ~np.isnan(ref)
+    assert np.max(np.abs(y[ok] - ref[ok]) / np.maximum(1.0, np.abs(ref[ok]))) < 1e-9
+
+
+def test_pointwise_response_is_evaluate():
+    num, den = LOOPS["fast, not monic"]
+    at = fr._pointwise(num, den, 0.002)
+    w = np.logspace(-2, 5, 50)
+    assert np.allclose([at(x) for x in w], fr.evaluate(num, den, w, 0.002), rtol=1e-13, atol=0.0)
+
+
 def test_delayed_step_stability_follows_delay_margin():
     num, den = LOOPS["third pole"]
     dm = fr.delay_margin(num, den)
