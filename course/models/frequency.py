@@ -183,6 +183,30 @@ def _bracket_crossings(omega, f):
     return np.flatnonzero(ok & (((f[:-1] < 0) & (f[1:] >= 0)) | ((f[:-1] > 0) & (f[1:] <= 0))))
 
 
+def _phase_crossings(phase):
+    """Intervals i where the phase crosses -180 + 360 k, ordered by k then i (as :func:`_bracket_crossings`
+    level after level, in one pass: a delayed loop's phase crosses hundreds of levels).
+
+    A crossing of level ``L`` is ``phase[i] < L <= phase[i+1]`` or ``phase[i+1] <= L < phase[i]``; an
+    unwrapped phase moves less than 360 deg between points, so each interval is tried against the level
+    next to its lower end and the two beside it.
+    """
+    a, b = phase[:-1], phase[1:]
+    ok = np.isfinite(a) & np.isfinite(b)
+    lo = np.where(ok, np.minimum(a, b), 0.0)
+    if np.any(ok & (np.abs(b - a) >= 360.0)):
+        raise ValueError("expected an unwrapped phase (steps below 360 deg)")
+    k0 = np.ceil((lo + 180.0) / 360.0)
+    ks, idx = [], []
+    for off in (-1.0, 0.0, 1.0):
+        level = -180.0 + 360.0 * (k0 + off)
+        hit = np.flatnonzero(ok & (((a < level) & (b >= level)) | ((a > level) & (b <= level))))
+        ks.append(k0[hit] + off)
+        idx.append(hit)
+    ks, idx = np.concatenate(ks), np.concatenate(idx)
+    return idx[np.lexsort((idx, ks))]
+
+
 def _interp_log(omega, f, i):
     """Zero of f between omega[i] and omega[i+1], linear in log omega."""
     x0, x1 = math.log(omega[i]), math.log(omega[i + 1])
@@ -339,12 +363,11 @@ def loop_margins(num, den, delay=0.0, omega=None):
         wgc.append(w)
         dms.append(math.radians(pm) / w if pm > 0 else 0.0)
     gms, wpc = [], []
-    for k in range(int(np.floor(phase.min() / 360.0)) - 1, int(np.ceil(phase.max() / 360.0)) + 1):
-        for i in _bracket_crossings(omega, phase - (-180.0 + 360.0 * k)):
-            # on a -180 crossing the imaginary part of L changes sign; solve on it directly
-            w = solve(lambda x: at(x).imag, i)
-            gms.append(1.0 / abs(at(w)))
-            wpc.append(w)
+    for i in _phase_crossings(phase):
+        # on a -180 crossing the imaginary part of L changes sign; solve on it directly
+        w = solve(lambda x: at(x).imag, i)
+        gms.append(1.0 / abs(at(w)))
+        wpc.append(w)
     return _collect(pms, wgc, dms, gms, wpc)
 
 
@@ -687,9 +710,9 @@ def _advance(Phi, Gam, C, steps, N, blowup, block=256):
     With ``N = 0`` the input of every step is 1 (``Gam`` has one column). With a delay of ``N >= 1`` steps it
     is ``(e_k-N, e_k+1-N)`` with ``e = 1 - y`` (two columns), and 0 on the first ``N`` steps. Nothing
     that a step needs is more than ``N`` steps newer than the step, so ``m <= N`` steps at a time are one
-    matrix product: ``y`` over the block is ``Cp @ x + H @ (the inputs of the block)`` with
-    ``Cp = [C Phi^j]`` and ``H`` the block's impulse responses (a Python loop per step costs about 100
-    times more). ``y`` is ``nan`` after the first value above ``blowup`` in magnitude.
+    matrix product: ``(y over the block, x after it) = W @ (x before it, the inputs of the block)``, with
+    ``C Phi^j`` and the block's impulse responses in ``W`` (a Python loop per step costs about 100 times
+    more). ``y`` is ``nan`` after the first value above ``blowup`` in magnitude.
     """
     n = Phi.shape[0]
     y = np.full(steps + 1, np.nan)
@@ -700,47 +723,42 @@ def _advance(Phi, Gam, C, steps, N, blowup, block=256):
         P[j + 1] = Phi @ P[j]
     Cp = C @ P                                          # C Phi^j, j = 0..m
     h = Cp @ Gam                                        # (m + 1, columns): C Phi^j Gam
-    r, c = np.arange(m)[:, None], np.arange(m + 1)[None, :]
     if N == 0:
-        # y_kb+j = C Phi^j x_kb + sum_{l<j} C Phi^l gamma
-        s = np.cumsum(h[:m, 0])
-        PN, GN = P[m], P[:m].sum(axis=0) @ Gam[:, 0]
-        x, kb, y[0] = np.zeros(n), 0, 0.0
-        while kb < steps:
-            q = min(m, steps - kb)
-            yb = Cp[1:q + 1] @ x + s[:q]
-            if _stop(y, yb, kb, blowup):
-                return y
-            x, kb = PN @ x + GN, kb + q
-        return y
-    # step k takes e_k-N (weight Gam[:, 0]) and e_k+1-N (Gam[:, 1]); column c of the block's inputs is e_kb-N+c
-    lag0, lag1 = r - c, r + 1 - c
-    H = np.where(lag0 >= 0, h[np.clip(lag0, 0, m), 0], 0.0) + np.where((c >= 1) & (lag1 >= 0),
-                                                                       h[np.clip(lag1, 0, m), 1], 0.0)
-    cols = np.arange(m + 1)
-    G = np.where(cols <= m - 1, 1.0, 0.0) * (P[np.clip(m - 1 - cols, 0, m)] @ Gam[:, 0]).T \
-        + np.where(cols >= 1, 1.0, 0.0) * (P[np.clip(m - cols, 0, m)] @ Gam[:, 1]).T
-    y[:min(N, steps) + 1] = 0.0                          # nothing was sent before t = delay
-    e = 1.0 - y
-    x, kb = np.zeros(n), N
+        # y_kb+j = C Phi^j x_kb + sum_{l<j} C Phi^l gamma; the block's input is the constant 1
+        H = np.cumsum(h[:m, 0])[:, None]
+        G = (P[:m].sum(axis=0) @ Gam[:, 0])[:, None]
+        start, width = 0, 1
+    else:
+        # step k takes e_k-N (weight Gam[:, 0]) and e_k+1-N (Gam[:, 1]); input column c is e_kb-N+c
+        r, c = np.arange(m)[:, None], np.arange(m + 1)[None, :]
+        lag0, lag1 = r - c, r + 1 - c
+        H = np.where(lag0 >= 0, h[np.clip(lag0, 0, m), 0], 0.0) \
+            + np.where((c >= 1) & (lag1 >= 0), h[np.clip(lag1, 0, m), 1], 0.0)
+        cols = np.arange(m + 1)
+        G = np.where(cols <= m - 1, 1.0, 0.0) * (P[np.clip(m - 1 - cols, 0, m)] @ Gam[:, 0]).T \
+            + np.where(cols >= 1, 1.0, 0.0) * (P[np.clip(m - cols, 0, m)] @ Gam[:, 1]).T
+        start, width = N, m + 1
+    W = np.block([[Cp[1:], H], [P[m], G]])              # (m + n) x (n + width)
+    v = np.ones(n + width)                              # (x, inputs); x_0 = 0
+    v[:n] = 0.0
+    y[:min(start, steps) + 1] = 0.0                     # nothing was sent before t = delay
+    kb = start
     while kb < steps:
         q = min(m, steps - kb)
-        seg = e[kb - N:kb - N + q + 1]
-        yb = Cp[1:q + 1] @ x + H[:q, :q + 1] @ seg
-        if _stop(y, yb, kb, blowup):
+        if N:
+            np.subtract(1.0, y[kb - N:kb - N + width], out=v[n:])
+        if q == m:
+            z = W @ v
+            yb = z[:m]
+            v[:n] = z[m:]
+        else:                                           # a short last block: its outputs only
+            yb = W[:q, :n + (q + 1 if N else 1)] @ v[:n + (q + 1 if N else 1)]
+        if np.max(np.abs(yb)) > blowup:
+            over = int(np.flatnonzero(np.abs(yb) > blowup)[0])
+            y[kb + 1:kb + 2 + over] = yb[:over + 1]
             return y
-        e[kb + 1:kb + q + 1] = 1.0 - yb
-        if q == m:                                      # the state after a short last block is not needed
-            x = P[m] @ x + G @ seg
+        y[kb + 1:kb + 1 + q] = yb
         kb += q
     return y
 
 
-def _stop(y, yb, kb, blowup):
-    """Store a block's outputs after ``y[kb]``; True (the rest left ``nan``) once one exceeds ``blowup``."""
-    over = np.flatnonzero(np.abs(yb) > blowup)
-    if over.size:
-        y[kb + 1:kb + 2 + over[0]] = yb[:over[0] + 1]
-        return True
-    y[kb + 1:kb + 1 + yb.size] = yb
-    return False
