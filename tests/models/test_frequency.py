@@ -211,3 +211,18 @@ def test_bad_input_is_refused():
         fr.delayed_step_response([1, 0], [1, 1], 0.0, 1.0)
     with pytest.raises(ValueError):
         fr.margins_from_response([2.0, 1.0], [1.0, 0.5])
+
+
+def test_phase_crossings_in_one_pass_match_level_by_level():
+    """The -180 + 360 k crossings of a delayed loop (hundreds of levels), found in one pass, in the same order."""
+    num, den = [3.0, 6.0], [1.0, 8.0, 2.0, 0.0]
+    w = np.logspace(-2, 3, 20001)
+    phase = fr.unwrapped_phase(fr.evaluate(num, den, w, 0.3))
+    expected = [i for k in range(int(np.floor(phase.min() / 360.0)) - 1, int(np.ceil(phase.max() / 360.0)) + 1)
+                for i in fr._bracket_crossings(w, phase - (-180.0 + 360.0 * k))]
+    assert len(expected) > 40
+    assert fr._phase_crossings(phase).tolist() == expected
+    # a phase that lands exactly on a level counts once, as level by level
+    flat = np.array([-90.0, -180.0, -180.0, -200.0, -540.0, -500.0])
+    assert fr._phase_crossings(flat).tolist() == [i for k in (-1, 0) for i in fr._bracket_crossings(
+        np.arange(1.0, 7.0), flat - (-180.0 + 360.0 * k))]
