@@ -13,6 +13,7 @@ phases and phase margins in degrees; the phase margin of a crossover is ``angle(
 """
 from __future__ import annotations
 
+import cmath
 import math
 from typing import NamedTuple
 
@@ -182,6 +183,30 @@ def _bracket_crossings(omega, f):
     return np.flatnonzero(ok & (((f[:-1] < 0) & (f[1:] >= 0)) | ((f[:-1] > 0) & (f[1:] <= 0))))
 
 
+def _phase_crossings(phase):
+    """Intervals i where the phase crosses -180 + 360 k, ordered by k then i (as :func:`_bracket_crossings`
+    level after level, in one pass: a delayed loop's phase crosses hundreds of levels).
+
+    A crossing of level ``L`` is ``phase[i] < L <= phase[i+1]`` or ``phase[i+1] <= L < phase[i]``; an
+    unwrapped phase moves less than 360 deg between points, so each interval is tried against the level
+    next to its lower end and the two beside it.
+    """
+    a, b = phase[:-1], phase[1:]
+    ok = np.isfinite(a) & np.isfinite(b)
+    lo = np.where(ok, np.minimum(a, b), 0.0)
+    if np.any(ok & (np.abs(b - a) >= 360.0)):
+        raise ValueError("expected an unwrapped phase (steps below 360 deg)")
+    k0 = np.ceil((lo + 180.0) / 360.0)
+    ks, idx = [], []
+    for off in (-1.0, 0.0, 1.0):
+        level = -180.0 + 360.0 * (k0 + off)
+        hit = np.flatnonzero(ok & (((a < level) & (b >= level)) | ((a > level) & (b <= level))))
+        ks.append(k0[hit] + off)
+        idx.append(hit)
+    ks, idx = np.concatenate(ks), np.concatenate(idx)
+    return idx[np.lexsort((idx, ks))]
+
+
 def _interp_log(omega, f, i):
     """Zero of f between omega[i] and omega[i+1], linear in log omega."""
     x0, x1 = math.log(omega[i]), math.log(omega[i + 1])
@@ -258,6 +283,32 @@ def _collect(pms, wgc, dms, gms, wpc):
     return Margins(float(gm), float(pm), float(wp), float(wg), float(dm))
 
 
+def _pointwise(num, den, delay):
+    """``w -> L(j w)`` for one frequency at a time, as :func:`evaluate` (Horner's rule, highest power first).
+
+    The root finders of :func:`loop_margins` evaluate the loop a few thousand times; plain complex
+    arithmetic costs a microsecond a value where :func:`evaluate` on an array of one costs about twenty.
+    """
+    n = [float(c) for c in _poly(num, "num")]
+    d = [float(c) for c in _poly(den, "den")]
+    if not (math.isfinite(delay) and delay >= 0):
+        raise ValueError(f"expected a finite delay >= 0, got {delay!r}")
+    delay = float(delay)
+
+    def at(w):
+        s = 1j * float(w)
+        pn = pd = 0j
+        for c in n:
+            pn = pn * s + c
+        for c in d:
+            pd = pd * s + c
+        if pd == 0:
+            return complex(evaluate(n, d, w, delay))        # on a pole: inf or nan, as evaluate gives
+        return pn / pd * cmath.exp(-s * delay)
+
+    return at
+
+
 def loop_margins(num, den, delay=0.0, omega=None):
     """Return the margins of ``num/den * exp(-s delay)``, located on the exact response.
 
@@ -303,20 +354,20 @@ def loop_margins(num, den, delay=0.0, omega=None):
             return float(omega[i] if abs(f_lo) <= abs(f_hi) else omega[i + 1])
         return math.exp(optimize.brentq(lambda x: f(math.exp(x)), lo, hi, xtol=1e-14, rtol=1e-13))
 
+    at = _pointwise(num, den, delay)
     pms, dms, wgc = [], [], []
     for i in _bracket_crossings(omega, logmag):
-        w = solve(lambda x: math.log(abs(complex(evaluate(num, den, x, delay)))), i)
-        pm = _pm(evaluate(num, den, w, delay))
+        w = solve(lambda x: math.log(abs(at(x))), i)
+        pm = _pm(at(w))
         pms.append(pm)
         wgc.append(w)
         dms.append(math.radians(pm) / w if pm > 0 else 0.0)
     gms, wpc = [], []
-    for k in range(int(np.floor(phase.min() / 360.0)) - 1, int(np.ceil(phase.max() / 360.0)) + 1):
-        for i in _bracket_crossings(omega, phase - (-180.0 + 360.0 * k)):
-            # on a -180 crossing the imaginary part of L changes sign; solve on it directly
-            w = solve(lambda x: complex(evaluate(num, den, x, delay)).imag, i)
-            gms.append(1.0 / abs(complex(evaluate(num, den, w, delay))))
-            wpc.append(w)
+    for i in _phase_crossings(phase):
+        # on a -180 crossing the imaginary part of L changes sign; solve on it directly
+        w = solve(lambda x: at(x).imag, i)
+        gms.append(1.0 / abs(at(w)))
+        wpc.append(w)
     return _collect(pms, wgc, dms, gms, wpc)
 
 
@@ -636,39 +687,78 @@ def delayed_step_response(num, den, delay, t_final, dt=None, blowup=1e6):
         dt = delay / N
     steps = int(math.ceil(t_final / dt))
     t = np.arange(steps + 1) * dt
-    y = np.full(steps + 1, np.nan)
     if N == 0:
         # no delay: the closed loop x' = (A - B C) x + B is an ordinary LTI system
         Acl = A - np.outer(B, C)
         M = np.zeros((n + 1, n + 1))
         M[:n, :n], M[:n, n] = Acl * dt, B * dt
         E = linalg.expm(M)
-        Phi, gamma = E[:n, :n], E[:n, n]
-        x = np.zeros(n)
-        for k in range(steps + 1):
-            y[k] = C @ x
-            if abs(y[k]) > blowup:
-                y[k + 1:] = np.nan
-                break
-            x = Phi @ x + gamma
-        return TimeResponse(t, y)
-    # first-order hold of the delayed input u(t) = e(t - delay): exact for u linear over a step
-    M = np.zeros((n + 2, n + 2))
-    M[:n, :n], M[:n, n], M[n, n + 1] = A * dt, B * dt, 1.0
-    E = linalg.expm(M)
-    Phi, gamma0, gamma1 = E[:n, :n], E[:n, n], E[:n, n + 1]       # u(t_k + s) = u_k + (s/dt)(u_k+1 - u_k)
-    e = np.zeros(steps + 1)
-    x = np.zeros(n)
-    for k in range(steps + 1):
-        y[k] = C @ x
-        e[k] = 1.0 - y[k]
-        if abs(y[k]) > blowup:
-            y[k + 1:] = np.nan
-            break
-        if k == steps:
-            break
-        # nothing was sent before the loop started: u = 0 on every step that ends at or before t = delay
-        u0 = e[k - N] if k >= N else 0.0
-        u1 = e[k + 1 - N] if k >= N else 0.0
-        x = Phi @ x + gamma0 * u0 + gamma1 * (u1 - u0)
+        y = _advance(E[:n, :n], E[:n, n][:, None], C, steps, 0, blowup)
+    else:
+        # first-order hold of the delayed input u(t) = e(t - delay): exact for u linear over a step
+        M = np.zeros((n + 2, n + 2))
+        M[:n, :n], M[:n, n], M[n, n + 1] = A * dt, B * dt, 1.0
+        E = linalg.expm(M)
+        Phi, gamma0, gamma1 = E[:n, :n], E[:n, n], E[:n, n + 1]   # u(t_k + s) = u_k + (s/dt)(u_k+1 - u_k)
+        y = _advance(Phi, np.column_stack([gamma0 - gamma1, gamma1]), C, steps, N, blowup)
     return TimeResponse(t, y)
+
+
+def _advance(Phi, Gam, C, steps, N, blowup, block=256):
+    """Output ``y_k = C x_k``, ``k = 0..steps``, of ``x_k+1 = Phi x_k + Gam @ (input of step k)``, ``x_0 = 0``.
+
+    With ``N = 0`` the input of every step is 1 (``Gam`` has one column). With a delay of ``N >= 1`` steps it
+    is ``(e_k-N, e_k+1-N)`` with ``e = 1 - y`` (two columns), and 0 on the first ``N`` steps. Nothing
+    that a step needs is more than ``N`` steps newer than the step, so ``m <= N`` steps at a time are one
+    matrix product: ``(y over the block, x after it) = W @ (x before it, the inputs of the block)``, with
+    ``C Phi^j`` and the block's impulse responses in ``W`` (a Python loop per step costs about 100 times
+    more). ``y`` is ``nan`` after the first value above ``blowup`` in magnitude.
+    """
+    n = Phi.shape[0]
+    y = np.full(steps + 1, np.nan)
+    m = max(1, min(block, N if N else block, steps))
+    P = np.empty((m + 1, n, n))                         # P[j] = Phi^j
+    P[0] = np.eye(n)
+    for j in range(m):
+        P[j + 1] = Phi @ P[j]
+    Cp = C @ P                                          # C Phi^j, j = 0..m
+    h = Cp @ Gam                                        # (m + 1, columns): C Phi^j Gam
+    if N == 0:
+        # y_kb+j = C Phi^j x_kb + sum_{l<j} C Phi^l gamma; the block's input is the constant 1
+        H = np.cumsum(h[:m, 0])[:, None]
+        G = (P[:m].sum(axis=0) @ Gam[:, 0])[:, None]
+        start, width = 0, 1
+    else:
+        # step k takes e_k-N (weight Gam[:, 0]) and e_k+1-N (Gam[:, 1]); input column c is e_kb-N+c
+        r, c = np.arange(m)[:, None], np.arange(m + 1)[None, :]
+        lag0, lag1 = r - c, r + 1 - c
+        H = np.where(lag0 >= 0, h[np.clip(lag0, 0, m), 0], 0.0) \
+            + np.where((c >= 1) & (lag1 >= 0), h[np.clip(lag1, 0, m), 1], 0.0)
+        cols = np.arange(m + 1)
+        G = np.where(cols <= m - 1, 1.0, 0.0) * (P[np.clip(m - 1 - cols, 0, m)] @ Gam[:, 0]).T \
+            + np.where(cols >= 1, 1.0, 0.0) * (P[np.clip(m - cols, 0, m)] @ Gam[:, 1]).T
+        start, width = N, m + 1
+    W = np.block([[Cp[1:], H], [P[m], G]])              # (m + n) x (n + width)
+    v = np.ones(n + width)                              # (x, inputs); x_0 = 0
+    v[:n] = 0.0
+    y[:min(start, steps) + 1] = 0.0                     # nothing was sent before t = delay
+    kb = start
+    while kb < steps:
+        q = min(m, steps - kb)
+        if N:
+            np.subtract(1.0, y[kb - N:kb - N + width], out=v[n:])
+        if q == m:
+            z = W @ v
+            yb = z[:m]
+            v[:n] = z[m:]
+        else:                                           # a short last block: its outputs only
+            yb = W[:q, :n + (q + 1 if N else 1)] @ v[:n + (q + 1 if N else 1)]
+        if np.max(np.abs(yb)) > blowup:
+            over = int(np.flatnonzero(np.abs(yb) > blowup)[0])
+            y[kb + 1:kb + 2 + over] = yb[:over + 1]
+            return y
+        y[kb + 1:kb + 1 + q] = yb
+        kb += q
+    return y
+
+
