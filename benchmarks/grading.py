@@ -111,16 +111,22 @@ def _pss_kib(pid):
 
 
 class PeakPss:
-    """Sample the summed PSS of this process and all its descendants every ``interval`` s; keep the peak."""
+    """Sample the summed PSS of a process tree every ``interval`` s; keep the peak.
 
-    def __init__(self, interval=0.1):
+    The tree is ``root`` (a pid: a command this benchmark started, whose PSS is what is measured;
+    the benchmark's own process does not count) and its descendants; by default this process and
+    its descendants (grading in this process).
+    """
+
+    def __init__(self, interval=0.1, root=None):
         self.interval, self.peak_kib, self.processes, self.unreadable = interval, 0, 0, 0
+        self.root = root
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
 
     def _run(self):
         while not self._stop.is_set():
-            values = [_pss_kib(p) for p in _descendants(os.getpid())]
+            values = [_pss_kib(p) for p in _descendants(self.root or os.getpid())]
             readable = [v for v in values if v is not None]
             if sum(readable) > self.peak_kib:
                 self.peak_kib, self.processes = sum(readable), len(readable)
@@ -160,11 +166,12 @@ def run_course_command(root, lab, nb_name, subs, work, jobs, use_bwrap, tag):
             "--root", str(root), "--quiet"] + (["--no-bwrap"] if use_bwrap is False else [])
     env = dict(os.environ, MPLBACKEND="Agg")
     t0 = time.perf_counter()
-    with PeakPss() as memory:
-        proc = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True, text=True)
+    proc = subprocess.Popen(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    with PeakPss(root=proc.pid) as memory:  # the command's processes only, not this benchmark's
+        stdout, stderr = proc.communicate()
     seconds = time.perf_counter() - t0
     if proc.returncode != 0:
-        raise SystemExit(f"course grade {lab} failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}")
+        raise SystemExit(f"course grade {lab} failed ({proc.returncode}):\n{stdout[-3000:]}\n{stderr[-3000:]}")
     with open(out / "grades.csv", newline="") as fh:
         rows = list(csv.DictReader(fh))
     return {r["student_id"]: float(r["score"]) for r in rows}, seconds, {r["sandbox"] for r in rows}, memory
