@@ -171,10 +171,21 @@ def _student_pieces(student):
                  f"finite torques, got {tau!r}", function="pd_torque")
         return arr
 
+    # eye_angle_error is a function of the image alone (what the lab asks), and an eye at rest or
+    # creeping sees the same 128 labels period after period: each distinct image is sent to the
+    # student once per check, the repeats reuse that answer (about 30 calls instead of 600 in a
+    # 1.5 s look).
+    seen_images = {}
+
     def eye_error(image):
+        image = np.asarray(image)
+        key = (image.dtype.str, image.shape, image.tobytes())
+        if key in seen_images:
+            return seen_images[key]
         e = student.call("eye_angle_error", image)
         if e is not None and not (_is_real_number(e) and math.isfinite(e)):
             fail(f"eye_angle_error must return a float (rad) or None, got {e!r}", function="eye_angle_error")
+        seen_images[key] = e
         return e
 
     def tri(gl, gr):
