@@ -7,6 +7,7 @@ represent them. Joint angles are relative: ``q1`` from the base x axis to link 1
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -297,7 +298,17 @@ def computed_torque(arm, q, qd, qdd_desired):
     >>> np.allclose(forward_dynamics(arm, q, qd, tau), a)
     True
     """
-    return mass_matrix(arm, q) @ np.asarray(qdd_desired, dtype=float) + velocity_terms(arm, q, qd)
+    # M(q) qdd + V(q, qd) written out in scalars: the simulator calls this at every 1 ms step,
+    # where building two small arrays and a matrix product costs four times the arithmetic.
+    c2, s2 = math.cos(q[1]), math.sin(q[1])
+    m22 = arm.l2**2 * arm.m2 + arm.i2
+    m12 = m22 + arm.l1 * arm.l2 * arm.m2 * c2
+    m11 = (arm.l2**2 * arm.m2 + 2 * arm.l1 * arm.l2 * arm.m2 * c2
+           + arm.l1**2 * (arm.m1 + arm.m2) + arm.i1 + arm.i2)
+    h = arm.m2 * arm.l1 * arm.l2 * s2
+    a1, a2 = float(qdd_desired[0]), float(qdd_desired[1])
+    w1, w2 = float(qd[0]), float(qd[1])
+    return np.array([m11 * a1 + m12 * a2 - h * (w2 ** 2 + 2 * w1 * w2), m12 * a1 + m22 * a2 + h * w1 ** 2])
 
 
 def pd_linearised_poles(arm, q, kp, kd):
@@ -355,5 +366,7 @@ def wrap_angle(angle):
     >>> round(float(wrap_angle(3 * np.pi / 2)), 6)
     -1.570796
     """
+    if type(angle) is float:       # the simulator's per-step case, without an array round trip (same result)
+        return (angle + math.pi) % (2 * math.pi) - math.pi
     wrapped = (np.asarray(angle, dtype=float) + np.pi) % (2 * np.pi) - np.pi
     return float(wrapped) if wrapped.ndim == 0 else wrapped
