@@ -366,7 +366,7 @@ def wrap_angle(angle):
     >>> round(float(wrap_angle(3 * np.pi / 2)), 6)
     -1.570796
     """
-    if type(angle) is float:       # the simulator's per-step case, without an array round trip (same result)
-        return (angle + math.pi) % (2 * math.pi) - math.pi
+    if isinstance(angle, float):   # the simulator's per-step case (numpy floats too), without an array round trip
+        return float((angle + math.pi) % (2 * math.pi) - math.pi)
     wrapped = (np.asarray(angle, dtype=float) + np.pi) % (2 * np.pi) - np.pi
     return float(wrapped) if wrapped.ndim == 0 else wrapped
