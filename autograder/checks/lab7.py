@@ -2,7 +2,9 @@
 
 Every expected value comes from :mod:`course.models.roger`, :mod:`course.models.two_link_arm` and
 :mod:`course.models.direct_drive`; the simulated episodes run here, in the grader process, and
-call the student's functions through ``student.call`` once per control period (5 ms). Only the
+call the student's functions through ``student.call`` once per control period (5 ms), except
+that an eye image already seen in the check reuses the student's answer for it (``eye_angle_error``
+is a function of the image alone; an eye at rest sees the same image period after period). Only the
 checks of ``controller_gains`` and ``damping_cases`` simulate: the other functions are pure and
 are checked on designed inputs, so a submission costs well under a second of CPU.
 
@@ -229,7 +231,9 @@ def _episode(pieces, gains, ball, seconds, reach=True):
     scene = RogerScene(ball=ball)
     ctrl = LookAndReach(pieces=pieces, gains=gains, reach=reach)
     simulation = Simulation(scene, ctrl, control_period=CONTROL_PERIOD)
-    chunk = 100
+    # a reach stops at the control period that reports the touch (the phase stays "touch"), not up to
+    # 100 ms later: about 10 fewer calls of the student's pd_torque per reach
+    chunk = CONTROL_PERIOD if reach else 100
     while simulation.steps < int(seconds * 1000):
         simulation.advance(chunk)
         q = scene.read()[0]
