@@ -39,9 +39,26 @@ def _preload():
         pass
     try:
         import matplotlib.pyplot as plt
+        import numpy as np
 
-        plt.figure()
+        # what lab figure cells do, once here: the caches it fills (fonts, text, transforms) are
+        # inherited by every child instead of being rebuilt in each (about 6 ms a submission)
+        fig, axes = plt.subplots(2, 2, sharex=True)
+        for ax in axes.flat:
+            ax.plot(np.arange(3.0), np.arange(3.0), "k--", lw=1.5, label="a")
+            ax.step([0.0, 1.0], [1.0, 2.0], where="post")
+            ax.axhline(1.0, ls=":", color="C1")
+            ax.set_xlabel("time t [s]")
+            ax.set_ylabel(r"$\theta$ [rad]")
+            ax.set_title("t")
+            ax.grid(True)
+            ax.legend(loc="best")
+        ax.semilogx([1.0, 10.0], [1.0, 2.0])
+        fig.suptitle("t")
         plt.close("all")
+        import control
+
+        control.step_response(control.tf([1.0], [1.0, 2.0, 1.0]), np.linspace(0.0, 1.0, 20))
         from autograder import runner
 
         runner.read_notebook(b'{"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": '
