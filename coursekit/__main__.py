@@ -1,4 +1,4 @@
-"""Allow ``python -m coursekit``."""
-from coursekit.cli import main
+"""Allow ``python -m coursekit`` (as the ``course`` program: :func:`coursekit.cli.console`)."""
+from coursekit.cli import console
 
-raise SystemExit(main())
+raise SystemExit(console())

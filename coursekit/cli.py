@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
 
@@ -87,3 +88,32 @@ def main(argv=None):
         parser.print_help()
         return 2
     return int(commands[args.command].run(args) or 0)
+
+
+def console(argv=None):
+    """The ``course`` program: :func:`main`, then, after a command that says so, an immediate exit.
+
+    A command module with ``EXIT_AT_ONCE = True`` (``grade``, ``check``) has closed and written
+    everything when it returns; tearing down the interpreter's heap of scientific libraries would
+    cost about a second more, so the process ends without it (output flushed first). Code that
+    calls :func:`main` itself (the tests) keeps its process.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        As for :func:`main`.
+
+    Returns
+    -------
+    int
+        Exit status (when the process goes on).
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    status = main(argv)
+    chosen = next((a for a in argv if not a.startswith("-")), None)
+    module = sys.modules.get(f"{__package__}.commands.{chosen}") if chosen else None
+    if getattr(module, "EXIT_AT_ONCE", False):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(status)
+    return status

@@ -4,6 +4,8 @@ from __future__ import annotations
 from pathlib import Path
 
 HELP = "Verify each lab: solution full marks, released lab runs and scores 0, mutants caught, labs/ up to date."
+#: everything is written and closed when run() returns: the process may end without tearing down
+EXIT_AT_ONCE = True
 
 
 def add_arguments(parser):

@@ -4,6 +4,8 @@ from __future__ import annotations
 from pathlib import Path
 
 HELP = "Grade submissions (<id>/<LAB>/<nb>.ipynb or <id>.ipynb) into grades.csv, results/, feedback/, gradebook.db."
+#: everything is written and closed when run() returns: the process may end without tearing down
+EXIT_AT_ONCE = True
 
 
 def add_arguments(parser):

@@ -71,3 +71,39 @@ def test_no_command_prints_help_and_exits_2(capsys):
 def test_python_dash_m_course_still_runs_the_cli():
     done = subprocess.run([sys.executable, "-m", "course", "--help"], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0 and "release" in done.stdout
+
+
+def test_console_ends_a_grade_run_at_once_with_everything_written(tmp_path):
+    """`course grade` exits without interpreter teardown; its output, files and gradebook are complete."""
+    import csv
+    import sqlite3
+
+    from autograder import synth
+
+    toy = cli.__file__.rsplit("/coursekit/", 1)[0] + "/tests/autograder/fixtures/toycourse"
+    subs = synth.standard_variants(__import__("pathlib").Path(toy), "toylab", 4)
+    for sid, _kind, data in subs:
+        (tmp_path / "subs" / sid / "toylab").mkdir(parents=True)
+        (tmp_path / "subs" / sid / "toylab" / "toylab.ipynb").write_bytes(data)
+    code = ("import atexit, sys\n"
+            "atexit.register(lambda: print('teardown ran', flush=True))\n"
+            "from coursekit.cli import console\n"
+            f"raise SystemExit(console(['grade', 'toylab', {str(tmp_path / 'subs')!r}, '--out', "
+            f"{str(tmp_path / 'out')!r}, '--root', {toy!r}, '--quiet', '--no-bwrap', '--jobs', '2']))\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "graded 4 (4 new)" in done.stdout and "teardown ran" not in done.stdout
+    rows = list(csv.DictReader(open(tmp_path / "out" / "grades.csv")))
+    assert sorted(r["student_id"] for r in rows) == sorted(sid for sid, _, _ in subs)
+    assert len(list((tmp_path / "out" / "feedback").glob("*.html"))) == 4
+    with sqlite3.connect(tmp_path / "out" / "gradebook.db") as db:
+        assert db.execute("pragma integrity_check").fetchone() == ("ok",)
+        assert db.execute("select count(*) from submitted_assignment").fetchone() == (4,)
+    # a command without EXIT_AT_ONCE ends as usual (its atexit handlers run)
+    other = ("import atexit, contextlib\n"
+             "atexit.register(lambda: print('teardown ran', flush=True))\n"
+             "from coursekit.cli import console\n"
+             "with contextlib.redirect_stdout(None), contextlib.suppress(SystemExit):\n"
+             "    console(['errata', '--help'])\n")
+    done = subprocess.run([sys.executable, "-c", other], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0 and "teardown ran" in done.stdout, done.stderr
