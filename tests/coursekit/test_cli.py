@@ -18,7 +18,9 @@ def test_help_imports_no_heavy_package():
             "        main(['--help'])\n"
             "    except SystemExit:\n"
             "        pass\n"
-            f"print(sorted(m for m in {HEAVY!r} if m in sys.modules))\n"
+            # nbgrader's package may be registered, deferred (course.startup): it counts once it loads anything
+            f"print(sorted(m for m in {HEAVY!r} if m in sys.modules and (m != 'nbgrader' or "
+            "any(k.startswith('nbgrader.') for k in sys.modules) or 'load_formgrader' in vars(sys.modules[m]))))\n"
             "print('sim' in out.getvalue() and 'grade' in out.getvalue())\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
