@@ -155,14 +155,20 @@ def test_transform_hidden(student, rng):
 # ---------------------------------------------------------------------------------------------
 
 def _transform_function(rng, kinds=(0, 1, 2, 3)):
-    """A rational F(s) of one of four shapes; kinds 0 and 3 have a repeated pole."""
+    """A rational F(s) of one of four shapes; kinds 0 and 3 have a repeated pole.
+
+    A triple pole (kind 0, n = 3) sits at a whole number: sympy's inverse finds c/(s + a)^3 in its
+    table only then, and falls back to a contour integral (0.5 to 1 s of the student's time) at a = 11/4.
+    Double poles keep the quarter-step shifts.
+    """
     a = _rational(rng, 1, 3)
     w = int(rng.integers(1, 5))
     n = int(rng.integers(2, 4))
     c = int(rng.integers(2, 6))
     kind = int(rng.choice(kinds))
+    triple_shift = sympy.Integer(int(rng.integers(1, 4)))
     return [
-        c / (s + a) ** n,
+        c / (s + (a if n == 2 else triple_shift)) ** n,
         c * (s + a) / ((s + a) ** 2 + w**2),
         c / (s * (s + a)),
         (c * s + 1) / ((s + a) * (s + a + 1) ** 2),
