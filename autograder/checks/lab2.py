@@ -55,10 +55,19 @@ def _values(expr, name, points, what, inputs):
         fail(f"expected a function of {name} only, but the result contains {others}", what=what, inputs=inputs)
     out = []
     for p in points:
+        point = sympy.sympify(p)
         try:
-            out.append(complex(sympy.N(expr.subs({x: p for x in symbols}))))
-        except (TypeError, ValueError):
-            fail(f"the result does not evaluate to a number at {name} = {p}", what=what, inputs=inputs)
+            # evalf with subs evaluates the tree at the point (adaptive precision) without first rebuilding
+            # it with the number in it, which costs about as much again
+            value = expr.evalf(subs={x: point for x in symbols})
+            if not value.is_number or value.has(sympy.nan, sympy.zoo):
+                raise TypeError
+            out.append(complex(value))
+        except (TypeError, ValueError, AttributeError):
+            try:  # what evalf leaves unevaluated (a condition of a Piecewise, ...) is substituted first
+                out.append(complex(sympy.N(expr.subs({x: p for x in symbols}))))
+            except (TypeError, ValueError):
+                fail(f"the result does not evaluate to a number at {name} = {p}", what=what, inputs=inputs)
     return np.array(out)
 
 
@@ -68,7 +77,9 @@ def _numeric_inverse(F, times):
     A controllable canonical realisation of F and scipy's matrix exponential: an independent method
     (no partial fractions, no sympy transform), exact to rounding for repeated poles too.
     """
-    num, den = sympy.fraction(sympy.cancel(sympy.together(F)))
+    # no cancel(): a factor common to num and den leaves a non-minimal realisation of the same F(s),
+    # whose impulse response is the same
+    num, den = sympy.together(F).as_numer_denom()
     n = np.array([float(c) for c in sympy.Poly(num, s).all_coeffs()])
     d = np.array([float(c) for c in sympy.Poly(den, s).all_coeffs()])
     n, d = n / d[0], d / d[0]
@@ -79,7 +90,8 @@ def _numeric_inverse(F, times):
     A[0, :] = -d[1:]
     A[1:, :-1] = np.eye(order - 1)
     c = np.concatenate([np.zeros(order - n.size), n])
-    return np.array([c @ scipy.linalg.expm(A * float(x))[:, 0] for x in times])
+    # one call for every time (expm takes a stack of matrices)
+    return scipy.linalg.expm(A[None] * np.array(times, dtype=float)[:, None, None])[:, :, 0] @ c
 
 
 def _expect_same_function(got, expected, name, points, what, inputs, hint=None):
@@ -204,10 +216,13 @@ def _rational_function(rng, multiplicities):
     """Integer poles with the given multiplicities, leading coefficient != 1, lower-degree integer numerator."""
     poles = [int(p) for p in rng.choice(np.arange(-5, 1), size=len(multiplicities), replace=False)]
     lead = int(rng.integers(2, 4))
-    den = sympy.expand(lead * sympy.Mul(*[(s - p) ** m for p, m in zip(poles, multiplicities)]))
+    den = [lead]    # lead * prod (s - p)^m, expanded in exact integer arithmetic
+    for p, m in zip(poles, multiplicities):
+        for _ in range(m):
+            den = [a - p * b for a, b in zip(den + [0], [0] + den)]
     degree = sum(multiplicities)
-    num = sympy.Poly([int(rng.integers(1, 6))] + [int(x) for x in rng.integers(-3, 4, size=degree - 1)], s)
-    return [int(c) for c in num.all_coeffs()], [int(c) for c in sympy.Poly(den, s).all_coeffs()]
+    num = [int(rng.integers(1, 6))] + [int(x) for x in rng.integers(-3, 4, size=degree - 1)]
+    return num, den
 
 
 def _as_term_dict(terms, what, inputs):
