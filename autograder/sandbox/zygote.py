@@ -59,6 +59,14 @@ def _preload():
         import control
 
         control.step_response(control.tf([1.0], [1.0, 2.0, 1.0]), np.linspace(0.0, 1.0, 20))
+        import sympy
+
+        # sympy builds its Laplace rule tables at the first transform (0.1-0.3 s) and imports its
+        # code printers at the first lambdify: once here instead of in every child
+        t, s = sympy.symbols("t s", positive=True)
+        sympy.laplace_transform(t, t, s, noconds=True)
+        sympy.inverse_laplace_transform(1 / (s + 1), s, t)
+        sympy.lambdify(t, sympy.exp(-t), "numpy")(0.5)
         from autograder import runner
 
         runner.read_notebook(b'{"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": '
