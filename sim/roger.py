@@ -291,6 +291,7 @@ class RogerScene(Scene):
         fetch = state_reader(self.space, self.eyes + self.links)     # [angle, rate] per body, one call
         body_torque, write_torques = torque_writer(self.space, self.eyes + self.links)
         clip = R.torque_limiter()
+        clip_six = clip.unchecked          # cycle's fast path has checked: six torques, six rates
         limits = self.limits
         lead = self.lead
         space_step, space_handle = self._space_step
@@ -353,7 +354,7 @@ class RogerScene(Scene):
                 probes = (force[0], force[1])
                 self.step(dt)
                 return applied, probes
-            tau = clip(torques, qd) if limits else [float(v) for v in torques]
+            tau = clip_six(torques, qd) if limits else [float(v) for v in torques]
             t0, t1, t2, t3, t4, t5 = tau
             body_torque[0] = t0
             body_torque[1] = t1

@@ -241,9 +241,7 @@ def _six_limits(stall_torque, slopes, general):
     s0, s1, s2, s3, s4, s5 = stall_torque
     k0, k1, k2, k3, k4, k5 = slopes
 
-    def limits(torques, speeds):
-        if not (type(torques) in _SEQUENCES and type(speeds) in _SEQUENCES and len(torques) == len(speeds) == 6):
-            return general(torques, speeds)  # another length, an array or an iterator: the loop
+    def unchecked(torques, speeds):
         t0, t1, t2, t3, t4, t5 = torques
         w0, w1, w2, w3, w4, w5 = speeds
         m = s0 - k0 * abs(w0) if t0 * w0 > 0.0 else s0
@@ -259,6 +257,13 @@ def _six_limits(stall_torque, slopes, general):
         m = s5 - k5 * abs(w5) if t5 * w5 > 0.0 else s5
         u5 = t5 if -m <= t5 <= m else 0.0 if m <= 0.0 else m if t5 > 0.0 else -m
         return [u0, u1, u2, u3, u4, u5]
+
+    def limits(torques, speeds):
+        if not (type(torques) in _SEQUENCES and type(speeds) in _SEQUENCES and len(torques) == len(speeds) == 6):
+            return general(torques, speeds)  # another length, an array or an iterator: the loop
+        return unchecked(torques, speeds)
+    # for a caller that has checked both are six numbers (the simulator's step): no second check
+    limits.unchecked = unchecked
     return limits
 
 
