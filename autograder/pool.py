@@ -5,6 +5,7 @@ batch (:mod:`autograder.batch`) decides what is written.
 """
 from __future__ import annotations
 
+import gc
 import os
 import sys
 import threading
@@ -16,8 +17,6 @@ def _fork_workers(grader, lab, root, limits, load):
 
     from autograder.grading import Grader
     from autograder.sandbox import PR_SET_PDEATHSIG, _prctl
-
-    import gc
 
     workers = []
     for i in range(grader.jobs):

@@ -21,7 +21,7 @@ from autograder import framework, results
 # the private names are re-exported too, for callers of the single module this was
 from autograder.execution import (GRADING_FLAG, _alarm, _changed_arguments, _describe_exception, _noop,
                                   _raising_function, _Shell, _Timeout, call_function, execute_cells, execute_notebook,
-                                  figures_unarranged, fresh_namespace)
+                                  fresh_namespace)
 from autograder.notebooks import (_MAGIC_LINE, _RUNNABLE_CELL_MAGICS, Node, NotebookError, _is_test_cell,
                                   clean_source, read_notebook, student_cells)
 from autograder.registry import _MODULES, course_root, find_lab_of, load_checks, max_score
@@ -31,7 +31,7 @@ from autograder.students import _ERRORS, NamespaceStudent, raise_for
 __all__ = [
     "NotebookError", "read_notebook", "student_cells", "clean_source", "execute_cells", "execute_notebook",
     "call_function", "NamespaceStudent", "load_checks", "course_root", "find_lab_of", "max_score",
-    "grade_namespace", "grade_notebook", "summarise", "figures_unarranged",
+    "grade_namespace", "grade_notebook", "summarise",
 ]
 
 

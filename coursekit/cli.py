@@ -53,6 +53,11 @@ def available_commands(package=None):
     return found
 
 
+def _chosen_command(argv):
+    """The command the arguments name (the first that is not an option), or None."""
+    return next((a for a in argv if not a.startswith("-")), None)
+
+
 def main(argv=None):
     """Run the ``course`` command line.
 
@@ -73,7 +78,7 @@ def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     commands = available_commands()
     # only the chosen command's arguments are built: building them may import heavy modules
-    chosen = next((a for a in argv if not a.startswith("-")), None)
+    chosen = _chosen_command(argv)
     parser = argparse.ArgumentParser(
         prog="course",
         description="Feedback-control course kit: demo, chapters, labs, grading and simulation.",
@@ -110,7 +115,7 @@ def console(argv=None):
     """
     argv = list(sys.argv[1:] if argv is None else argv)
     status = main(argv)
-    chosen = next((a for a in argv if not a.startswith("-")), None)
+    chosen = _chosen_command(argv)
     module = sys.modules.get(f"{__package__}.commands.{chosen}") if chosen else None
     if getattr(module, "EXIT_AT_ONCE", False):
         sys.stdout.flush()

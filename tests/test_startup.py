@@ -175,8 +175,6 @@ def test_the_command_line_asks_for_one_blas_thread_before_numpy_loads():
         "with contextlib.redirect_stdout(io.StringIO()), contextlib.suppress(SystemExit):\n"
         "    main(['--help'])\n"
         "before = 'numpy' in sys.modules\n"
-        "import numpy, numpy.linalg\n"
-        "numpy.linalg.inv(numpy.eye(3) * 2.0)\n"
         "print(json.dumps([before, os.environ['OPENBLAS_NUM_THREADS'], os.environ['OMP_NUM_THREADS']]))")
     assert out == [False, "1", "1"]
 

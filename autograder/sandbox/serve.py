@@ -39,11 +39,11 @@ def _serve(sock, features):
         nb = None
     ns = runner.fresh_namespace()
     me = os.getpid()
-    # for the child's whole life (its cells and the calls after them): nobody sees its figures
-    figures = runner.figures_unarranged()
-    figures.__enter__()
-    from autograder.execution import keep_alarm_handler
+    from autograder.execution import figures_unarranged, keep_alarm_handler
 
+    # for the child's whole life (its cells and the calls after them): nobody sees its figures, and
+    # every limited call finds its alarm handler in place
+    figures_unarranged().__enter__()
     keep_alarm_handler()
     if nb is not None:
         cells = [(i, s) for i, s in runner.student_cells(nb) if i not in skip]
