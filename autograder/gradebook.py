@@ -274,13 +274,18 @@ class GradebookWriter:
             self.gb = Gradebook(f"sqlite:///{Path(db).resolve()}", course_id)
             self.gb.update_or_create_assignment(lab)
             self.gb.update_or_create_notebook(self.nb_name, lab)
+            # the rows of a submission are found by their cell's primary key, read here once: looking
+            # each one up by name is a joined query per cell and submission
+            self._grade_cell, self._solution_cell = {}, {}
             for grade_id, points, _names in self.cells:
-                self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
-                                                    cell_type="code")
+                cell = self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
+                                                           cell_type="code")
+                self._grade_cell[grade_id] = cell.id
             for grade_id, points, cell_type in self.manual:
-                self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
-                                                    cell_type=cell_type or "markdown")
-                self.gb.update_or_create_solution_cell(grade_id, self.nb_name, lab)
+                cell = self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
+                                                           cell_type=cell_type or "markdown")
+                self._grade_cell[grade_id] = cell.id
+                self._solution_cell[grade_id] = self.gb.update_or_create_solution_cell(grade_id, self.nb_name, lab).id
             self.gb.db.commit()
 
     def write(self, results, fresh=True):
@@ -305,26 +310,40 @@ class GradebookWriter:
             gb.db.commit()
 
     def _write_one(self, rec, fresh=True):
+        from nbgrader.api import Comment, Grade
+
         gb, lab, nb_name = self.gb, self.lab, self.nb_name
         sid = rec["student_id"]
         gb.update_or_create_student(sid)
         stamp = _parse_timestamp(rec.get("timestamp"))
         submission = gb.update_or_create_submission(lab, sid, **({"timestamp": stamp} if stamp else {}))
+        nb = gb.find_submission_notebook(nb_name, lab, sid)
+        grades = {g.cell_id: g for g in nb.grades}
+        comments = {c.cell_id: c for c in nb.comments}
+
+        def row(rows, kind, cell_id):
+            if cell_id not in rows:
+                # a cell added to the lab after this submission was first recorded: nbgrader creates
+                # the rows only when a submission is added, so add the missing one now
+                rows[cell_id] = kind(cell_id=cell_id, notebook=nb)
+                gb.db.add(rows[cell_id])
+            return rows[cell_id]
+
         scores = cell_scores(rec, self.cells)
         for grade_id, points, _names in self.cells:
             score = float(scores.get(grade_id, 0.0))
             if score > float(points) + 1e-9:
                 raise GradebookError(f"{lab} {sid}: cell {grade_id} would score {score:g} of {float(points):g} "
                                      "points (the checks and the notebook's points disagree: run course check)")
-            grade = self._find(gb.find_grade, grade_id, sid)
+            grade = row(grades, Grade, self._grade_cell[grade_id])
             grade.auto_score = score
             # like nbgrader: an instructor's manual override stays and is marked for review
             if fresh or grade.manual_score is None:
                 grade.needs_manual_grade = grade.manual_score is not None
         answers = rec.get("answers") or {}
         for grade_id, _points, _cell_type in self.manual:
-            grade = self._find(gb.find_grade, grade_id, sid)
-            comment = self._find(gb.find_comment, grade_id, sid)
+            grade = row(grades, Grade, self._grade_cell[grade_id])
+            comment = row(comments, Comment, self._solution_cell[grade_id])
             text = answers.get(grade_id)
             if text is None or text.strip() in ("", TEXT_STUB, self.released.get(grade_id, TEXT_STUB).strip()):
                 grade.auto_score, grade.needs_manual_grade = 0.0, False
@@ -335,30 +354,13 @@ class GradebookWriter:
                 if fresh or grade.manual_score is None:
                     grade.needs_manual_grade = True
                 comment.auto_comment = None
-        nb = gb.find_submission_notebook(nb_name, lab, sid)
         nb.late_submission_penalty = None
         if submission.total_seconds_late > 0:
+            gb.db.flush()
+            gb.db.expire(nb, ["score"])  # nbgrader's sum over the grades just set
             penalty = self.late.late_submission_penalty(sid, nb.score, submission.total_seconds_late)
             if penalty is not None:
                 nb.late_submission_penalty = max(0.0, min(float(penalty), float(nb.score)))
-
-    def _find(self, finder, grade_id, sid):
-        try:
-            return finder(grade_id, self.nb_name, self.lab, sid)
-        except self._missing:
-            # a cell added to the lab after this submission was first recorded: nbgrader creates the
-            # rows only when a submission is added, so add the missing ones now
-            from nbgrader.api import Comment, Grade
-
-            nb = self.gb.find_submission_notebook(self.nb_name, self.lab, sid)
-            if finder == self.gb.find_grade:
-                cell = self.gb.find_grade_cell(grade_id, self.nb_name, self.lab)
-                self.gb.db.add(Grade(cell_id=cell.id, notebook=nb))
-            else:
-                cell = self.gb.find_solution_cell(grade_id, self.nb_name, self.lab)
-                self.gb.db.add(Comment(cell_id=cell.id, notebook=nb))
-            self.gb.db.flush()
-            return finder(grade_id, self.nb_name, self.lab, sid)
 
     def close(self):
         """Close the gradebook."""

@@ -1,0 +1,66 @@
+"""``autograder.gradebook.GradebookWriter``: the rows nbgrader's own queries read back."""
+from nbgrader.api import Gradebook
+from traitlets.config import Config
+
+from autograder import gradebook
+
+NB = "lab.ipynb"
+
+
+def _result(sid, points, answers=None, timestamp=None):
+    checks = [{"functions": [name], "points": p} for name, p in points.items()]
+    return {"student_id": sid, "checks": checks, "answers": answers or {}, "timestamp": timestamp}
+
+
+def _scores(db, sid):
+    with Gradebook(f"sqlite:///{db}") as gb:
+        nb = gb.find_submission_notebook(NB, "lab", sid)
+        return ({g.name: (g.auto_score, g.manual_score, g.needs_manual_grade) for g in nb.grades},
+                {c.name: c.auto_comment for c in nb.comments}, nb.score, nb.late_submission_penalty)
+
+
+def test_a_cell_added_after_the_first_grading_gets_its_row(tmp_path):
+    db = tmp_path / "gradebook.db"
+    gradebook.sync_gradebook(db, "lab", {"s1": _result("s1", {"f": 2.0})}, (NB, [("a", 2, ["f"])], []))
+    later = (NB, [("a", 2, ["f"]), ("b", 3, ["g"])], [("w", 1, "markdown")])
+    gradebook.sync_gradebook(db, "lab", {"s1": _result("s1", {"f": 1.0, "g": 3.0}, {"w": "my answer"})}, later)
+    grades, comments, score, _ = _scores(db, "s1")
+    assert grades["a"] == (1.0, None, False) and grades["b"] == (3.0, None, False)
+    assert grades["w"] == (None, None, True) and comments["w"] is None and score == 4.0
+
+
+def test_a_manual_score_stays_and_is_marked_for_review_when_regraded(tmp_path):
+    db = tmp_path / "gradebook.db"
+    spec = (NB, [("a", 2, ["f"])], [("w", 2, "markdown")])
+    gradebook.sync_gradebook(db, "lab", {"s1": _result("s1", {"f": 2.0})}, spec)
+    grades, comments, score, _ = _scores(db, "s1")
+    assert grades["w"] == (0.0, None, False) and comments["w"] == "No response." and score == 2.0
+    with Gradebook(f"sqlite:///{db}") as gb:
+        gb.find_grade("a", NB, "lab", "s1").manual_score = 0.5
+        gb.db.commit()
+    writer = gradebook.GradebookWriter(db, "lab", spec)
+    try:
+        writer.write([_result("s1", {"f": 1.0})], fresh=False)  # carried over: the mark is kept, not flagged
+        assert _scores(db, "s1")[0]["a"] == (1.0, 0.5, False)
+        writer.write([_result("s1", {"f": 2.0})])  # graded again: kept and flagged
+    finally:
+        writer.close()
+    grades, _, score, _ = _scores(db, "s1")
+    assert grades["a"] == (2.0, 0.5, True) and score == 0.5
+
+
+def test_the_late_penalty_is_taken_from_the_scores_just_written(tmp_path):
+    db = tmp_path / "gradebook.db"
+    spec = (NB, [("a", 2, ["f"]), ("b", 3, ["g"])], [])
+    with Gradebook(f"sqlite:///{db}") as gb:
+        gb.update_or_create_assignment("lab", duedate="2026-01-01 12:00:00 UTC")
+    config = Config()
+    config.LateSubmissionPlugin.penalty_method = "zero"
+    late = gradebook.late_plugin(config)
+    for points in ({"f": 2.0}, {"f": 2.0, "g": 3.0}):  # first 2 points, then 5: the penalty follows
+        gradebook.sync_gradebook(db, "lab", {"s1": _result("s1", points, timestamp="2026-01-02 12:00:00 UTC")},
+                                 spec, late=late)
+        assert _scores(db, "s1")[2:] == (sum(points.values()), sum(points.values()))
+    gradebook.sync_gradebook(db, "lab", {"s1": _result("s1", {"f": 1.0}, timestamp="2026-01-01 11:00:00 UTC")},
+                             spec, late=late)
+    assert _scores(db, "s1")[2:] == (1.0, None)
