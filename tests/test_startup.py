@@ -3,6 +3,7 @@
 Each case runs in a fresh interpreter (this one has imported everything already).
 """
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -187,3 +188,18 @@ def test_a_thread_count_the_user_set_is_kept():
         "took = one_blas_thread()\n"
         "print(json.dumps([took, os.environ['OPENBLAS_NUM_THREADS'], os.environ['MKL_NUM_THREADS']]))")
     assert out == [True, "2", "1"]
+
+
+def test_the_checks_of_labs_without_algebra_load_no_sympy():
+    # sympy costs about a second in the grader; the models import it only where they derive something
+    code = ("import sys; from pathlib import Path; from autograder import registry\n"
+            "for lab in ('lab6', 'lab8', 'lab10'): registry.load_checks(lab, Path('.'))\n"
+            "assert 'sympy' not in sys.modules, 'sympy was imported'\n"
+            "from course.models.flexible_joint import characteristic_polynomial_coefficients as c\n"
+            "assert 'sympy' in sys.modules and c.__module__.endswith('symbolic')\n"
+            "from course.models import dc_motor, gearbox\n"
+            "assert str(dc_motor.power_balance()['Kt']) == 'K_b'\n"
+            "assert str(gearbox.derive_optimal_ratio()['eta_star']) == 'sqrt(J_M)/sqrt(J_L)'\n")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "MPLBACKEND": "Agg"})
+    assert proc.returncode == 0, proc.stderr

@@ -17,7 +17,6 @@ import math
 
 import control
 import numpy as np
-import sympy
 
 __all__ = ["DCMotor", "power_balance", "volts_per_krpm_to_si", "rpm_to_rad_per_s",
            "rad_per_s_to_rpm"]
@@ -358,6 +357,8 @@ def power_balance():
     >>> pb["Kt"]
     K_b
     """
+    import sympy  # here, not at the top: the graders of the labs using this module do no algebra
+
     I, w, R, Kt, Kb = sympy.symbols("I omega R K_t K_b", positive=True)
     V = I * R + Kb * w                     # armature loop in steady state (eq. 6.24)
     balance = sympy.Eq(Kt * I * w, sympy.expand(V * I - I**2 * R))

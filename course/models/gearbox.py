@@ -18,7 +18,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import sympy
 
 __all__ = ["eta_from_reduction", "reflected_inertia", "reflected_damping", "backdrive_inertia",
            "backdrive_damping", "output_torque", "output_speed", "load_torque_at_motor",
@@ -312,6 +311,8 @@ def derive_optimal_ratio():
     >>> d["eta_star"]
     sqrt(J_M)/sqrt(J_L)
     """
+    import sympy  # here, not at the top: the graders of the labs using this module do no algebra
+
     tau, J_M, J_L, eta = sympy.symbols("tau J_M J_L eta", positive=True)
     acc = eta * tau / (J_M + eta**2 * J_L)
     (eta_star,) = sympy.solve(sympy.Eq(sympy.diff(acc, eta), 0), eta)

@@ -33,8 +33,6 @@ from course.models.flexible_joint.joint import FlexibleJoint
 from course.models.flexible_joint.mass_spring import MassSpringDamper
 from course.models.flexible_joint.poles import (sort_poles, thesis_alpha, two_oscillator_coefficients,
                                                 two_oscillator_poles)
-from course.models.flexible_joint.symbolic import (_symbolic_closed_loop, characteristic_polynomial_coefficients,
-                                                   identification_jacobian_symbolic)
 from course.models.sources import (STIFFNESS_RANGE, TABLE_12_1, TABLE_12_1_TARGET, TABLE_13_1_INPUT_COSTS,
                                    TABLE_13_1_Q, TABLE_13_1_R)
 
@@ -56,3 +54,15 @@ __all__ = [
 ]
 
 
+
+#: The names of :mod:`~course.models.flexible_joint.symbolic`, imported at first use: sympy costs
+#: about a second to import, and the graders using this package do no algebra.
+_SYMBOLIC = ("_symbolic_closed_loop", "characteristic_polynomial_coefficients", "identification_jacobian_symbolic")
+
+
+def __getattr__(name):
+    if name in _SYMBOLIC:
+        from course.models.flexible_joint import symbolic
+
+        return getattr(symbolic, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
