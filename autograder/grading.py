@@ -41,18 +41,37 @@ class RemoteStudent:
         self.features = {}
         self.timeout = limits.call_timeout
         self.rules = LabRules()     # what graded functions may not call (set by the Grader)
+        self._begun = None          # a session whose notebook was sent by begin()
 
     # --- lifecycle
+    def begin(self):
+        """Fork the child and send the notebook without waiting: its cells run while the caller grades
+        another submission. :meth:`start` then waits for them (and restarts as usual). Returns self."""
+        if self._begun is None:
+            session = self.sandbox.spawn(self.slot, self.limits)
+            try:
+                session.send_run(self.notebook_bytes, self.student_id, self.skip, forbid=self.rules.all_patterns())
+            except ChildDied:
+                pass  # start() sees the session dead and reports it as it would have
+            self._begun = session
+        return self
+
     def start(self):
         """Execute the notebook (restarting around cells that hang or crash). Returns self."""
         while True:
             if time.monotonic() > self.deadline:
                 self.fatal = {"status": "timeout", "message": "the submission ran out of its time limit"}
                 return self
-            session = self.sandbox.spawn(self.slot, self.limits)
+            session, begun, self._begun = self._begun, self._begun is not None, None
+            if session is None:
+                session = self.sandbox.spawn(self.slot, self.limits)
             try:
-                ready = session.start(self.notebook_bytes, self.student_id, self.skip,
-                                      forbid=self.rules.all_patterns())
+                if session.dead:
+                    raise ChildDied(session.dead)
+                if not begun:
+                    session.send_run(self.notebook_bytes, self.student_id, self.skip,
+                                     forbid=self.rules.all_patterns())
+                ready = session.wait_ready()
             except ChildDied as exc:
                 cell = session.current_cell
                 if cell is not None and self.restarts < self.limits.restarts:
@@ -71,9 +90,10 @@ class RemoteStudent:
             return self
 
     def close(self):
-        if self.session is not None:
-            self.session.close()
-            self.session = None
+        for session in (self.session, self._begun):
+            if session is not None:
+                session.close()
+        self.session = self._begun = None
 
     # --- the Student protocol
     def set_call_timeout(self, seconds):
@@ -179,9 +199,11 @@ class Grader:
         self._slots = queue.Queue()
         for i in range(self.jobs):
             self._slots.put(slot_base + i)
+        self._pending = None  # a RemoteStudent begun for the next submission (see grade)
         self._restart_lock = threading.Lock()
 
     def close(self):
+        self.discard_pending()
         if self._owns_sandbox:
             self.sandbox.close()
 
@@ -197,12 +219,26 @@ class Grader:
                 old = self.sandbox
                 self.sandbox = Sandbox(labs_dir=old.labs_dir, hide=old.hide, use_bwrap=old.use_bwrap)
 
-    def grade(self, student_id, notebook_bytes, notebook_name=None):
-        """Grade one submission; never raises. Returns the result record (see docs/architecture.md)."""
-        slot = self._slots.get()
+    def grade(self, student_id, notebook_bytes, notebook_name=None, following=None):
+        """Grade one submission; never raises. Returns the result record (see docs/architecture.md).
+
+        ``following``, ``(student_id, notebook_bytes)`` of the submission this caller grades next
+        (a pool worker knows it): once this notebook's cells have run, the next one's child is
+        forked in a second slot and runs its cells while this one's checks run. The next call
+        with that submission takes it up; any other call discards it.
+        """
+        student, self._pending = self._pending, None
+        if student is not None and not (student.student_id == str(student_id)
+                                        and student.notebook_bytes is notebook_bytes):
+            self._discard(student)
+            student = None
+        slot = student.slot if student is not None else self._slots.get()
         try:
             self._ensure_sandbox()
-            rec = self._grade(slot, str(student_id), notebook_bytes, notebook_name)
+            if student is not None and student.sandbox is not self.sandbox:  # begun in a zygote that died
+                student.close()
+                student = None
+            rec = self._grade(slot, str(student_id), notebook_bytes, notebook_name, student, following)
         except Exception as exc:  # the grader's own failure: say so, never lose the batch
             why = f"internal grader error: {type(exc).__name__}: {exc}"
             rec = self._record(student_id, notebook_name, self._not_run(why), [], time.perf_counter(), {},
@@ -218,7 +254,36 @@ class Grader:
     def _not_run(self, reason):
         return not_run_checks(self.module, reason)
 
-    def _grade(self, slot, student_id, notebook_bytes, notebook_name):
+    def _begin_next(self, following):
+        """Fork the child of the submission graded next and send it its notebook (see :meth:`grade`)."""
+        sid, data = following
+        if not isinstance(data, bytes) or len(data) > self.limits.max_notebook_mb * (1 << 20):
+            return  # graded without a child
+        try:
+            slot = self._slots.get_nowait()
+        except queue.Empty:
+            return  # no second slot (one per concurrent child): the next one starts when it is graded
+        student = RemoteStudent(self.sandbox, slot, self.limits, data, str(sid),
+                                time.monotonic() + self.limits.submission_timeout)
+        student.rules = self.rules
+        try:
+            student.begin()
+        except Exception:
+            self._discard(student)
+            return
+        self._pending = student
+
+    def _discard(self, student):
+        student.close()
+        self._slots.put(student.slot)
+
+    def discard_pending(self):
+        """Stop the child begun for a next submission that will not be graded here."""
+        student, self._pending = self._pending, None
+        if student is not None:
+            self._discard(student)
+
+    def _grade(self, slot, student_id, notebook_bytes, notebook_name, student=None, following=None):
         t0 = time.perf_counter()
         lim = self.limits
         if notebook_bytes is None:
@@ -231,11 +296,18 @@ class Grader:
         if len(notebook_bytes) > lim.max_notebook_mb * (1 << 20):
             why = f"the notebook is larger than {lim.max_notebook_mb:g} MB"
             return self._record(student_id, notebook_name, self._not_run(why), [], t0, {}, notebook_error=why)
-        student = RemoteStudent(self.sandbox, slot, lim, notebook_bytes, student_id,
-                                time.monotonic() + lim.submission_timeout)
-        student.rules = self.rules
+        if student is None:
+            student = RemoteStudent(self.sandbox, slot, lim, notebook_bytes, student_id,
+                                    time.monotonic() + lim.submission_timeout)
+            student.rules = self.rules
+        else:
+            # begun while the previous submission was graded: its time limit counts from now (its
+            # cells are bounded by the notebook's own limit, counted from when they were sent)
+            student.deadline = time.monotonic() + lim.submission_timeout
         try:
             student.start()
+            if following is not None:
+                self._begin_next(following)
             if student.notebook_error:
                 checks = self._not_run(f"not graded: {student.notebook_error}")
                 return self._record(student_id, notebook_name, checks, [], t0, student.features,

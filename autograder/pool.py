@@ -37,16 +37,24 @@ def _fork_workers(grader, lab, root, limits, load):
                 # only the parent reads the zygote's hello; it sends work only once the zygote is up
                 if grader.sandbox.features is None:
                     grader.sandbox.features = {}
-                worker = Grader(lab, root, jobs=1, limits=limits, sandbox=grader.sandbox, slot_base=i)
-                while True:
+                # two slots: the next submission's child runs its cells while this one's checks run
+                worker = Grader(lab, root, jobs=2, limits=limits, sandbox=grader.sandbox, slot_base=2 * i)
+                try:
+                    task = child_conn.recv()
+                    data = load(task[1]) if task is not None else None
+                except (EOFError, OSError):
+                    task = None
+                while task is not None:
                     try:
-                        task = child_conn.recv()
+                        following = child_conn.recv()  # sent right after this task (None: no more)
                     except (EOFError, OSError):
-                        break
-                    if task is None:
-                        break
+                        following = None
+                    after = load(following[1]) if following is not None else None
                     sid, path = task
-                    child_conn.send(worker.grade(sid, load(path), _name(path)))
+                    child_conn.send(worker.grade(sid, data, _name(path),
+                                                 following=(following[0], after) if following else None))
+                    task, data = following, after
+                worker.discard_pending()
             except BaseException:
                 import traceback
 
@@ -76,15 +84,20 @@ def _dispatch(workers, todo, record):
             return None
 
     def drive(conn):
-        # the worker gets its next submission before this thread records the last result (files
+        # the worker always holds the submission after the one it grades (it starts that one's
+        # child early), and gets a new one before this thread records the last result (files
         # written with fsync, the feedback page): the worker never waits for the disk
         current = next_task()
+        following = next_task() if current is not None else None
         try:
             conn.send(current)
-        except OSError:
             if current is not None:
-                with lost_lock:
-                    lost.append(current[0])
+                conn.send(following)
+        except OSError:
+            for task in (current, following):
+                if task is not None:
+                    with lost_lock:
+                        lost.append(task[0])
             return
         while current is not None:
             try:
@@ -92,17 +105,20 @@ def _dispatch(workers, todo, record):
             except (EOFError, OSError):
                 with lost_lock:
                     lost.append(current[0])
-                return
-            following = next_task()
-            try:
-                conn.send(following)
-            except OSError:  # the worker died after its result: the next submission was not started
                 if following is not None:
-                    with lost_lock:
-                        lost.append(following[0])
-                following = None
+                    tasks.put(following)  # not started for good: another worker grades it
+                return
+            after = next_task() if following is not None else None
+            if following is not None:
+                try:
+                    conn.send(after)
+                except OSError:  # the worker died after its result
+                    if after is not None:
+                        tasks.put(after)
+                    tasks.put(following)
+                    following = after = None
             record(result, current[0])
-            current = following
+            current, following = following, after
 
     threads = [threading.Thread(target=drive, args=(conn,), daemon=True) for _, conn in workers]
     for t in threads:

@@ -140,6 +140,7 @@ class Session:
         self.dead = None
         self.current_cell = None
         self.features = {}
+        self._run_deadline = None
 
     def _exit_reason(self, default):
         try:
@@ -155,6 +156,14 @@ class Session:
         child resolves them before it runs the student's first cell. Raises :class:`ChildDied` with
         ``current_cell`` set when a cell hangs or kills the process.
         """
+        self.send_run(notebook_bytes, student_id, skip, forbid)
+        return self.wait_ready()
+
+    def send_run(self, notebook_bytes, student_id, skip=(), forbid=()):
+        """The first half of :meth:`start`: send the notebook; its cells run while the caller does other work.
+
+        The notebook's time limit counts from here.
+        """
         lim = self.limits
         try:
             send_json(self.sock, {"op": "run", "student_id": student_id, "cell_timeout": lim.cell_timeout,
@@ -162,7 +171,12 @@ class Session:
             send_frame(self.sock, "B", notebook_bytes)
         except OSError:
             raise self._die("the process running your notebook did not start") from None
-        deadline = time.monotonic() + lim.notebook_timeout
+        self._run_deadline = time.monotonic() + lim.notebook_timeout
+
+    def wait_ready(self):
+        """The second half of :meth:`start`: wait until the cells have run (see :meth:`start`)."""
+        lim = self.limits
+        deadline = self._run_deadline
         while True:
             cell_deadline = min(deadline, time.monotonic() + lim.cell_timeout + 2.0)
             try:

@@ -157,3 +157,44 @@ def test_without_bubblewrap_the_result_says_so():
     assert res["sandbox"] == "rlimits" and res["sandbox_detail"]["in_bwrap"] is False
     assert res["sandbox_detail"]["rlimits"] is True
     assert res["score"] == crash["score"] == 6.0
+
+
+def _same(result):
+    return (result["score"], result["status"], [(c["name"], c["status"], c["points"]) for c in result["checks"]],
+            [e["error"][:40] for e in result["cell_errors"]])
+
+
+def test_a_submission_begun_while_the_previous_is_checked_grades_as_it_would_alone(grader):
+    crashing = synth.append(FULL, "import os\nos._exit(0)")
+    hanging = synth.append(FULL, "import signal\nsignal.signal(signal.SIGALRM, signal.SIG_IGN)\nwhile True: pass")
+    wrong = synth.append(FULL, "def poles(den):\n    return [0.0]\n")
+    raising = synth.append(FULL, "1 / 0")
+    subs = [(f"s{i}", synth.to_bytes(nb))
+            for i, nb in enumerate([FULL, crashing, RELEASED, raising, hanging, wrong, FULL])]
+    alone = [_same(grader.grade(sid, data, "toylab.ipynb")) for sid, data in subs]
+    # the cases differ (the test can tell them apart): cells that crash, raise, hang
+    assert alone[0] != alone[2] and alone[1][3] and "ZeroDivision" in alone[3][3][0] and alone[4][3]
+    begun = []
+    for k, (sid, data) in enumerate(subs):
+        following = subs[k + 1] if k + 1 < len(subs) else None
+        begun.append(_same(grader.grade(sid, data, "toylab.ipynb", following=following)))
+        # the next one's child was forked and sent its notebook in the second slot
+        assert (grader._pending is not None) == (following is not None)
+        if following is not None:
+            assert grader._pending.student_id == following[0] and grader._pending._begun is not None
+    assert begun == alone
+    assert grader._slots.qsize() == grader.jobs
+
+
+def test_a_begun_submission_that_is_not_graded_next_is_discarded(grader):
+    nb = synth.to_bytes(FULL)
+    other = synth.to_bytes(synth.append(FULL, "def poles(den):\n    return [0.0]\n"))
+    grader.grade("a", nb, "toylab.ipynb", following=("b", other))
+    session = grader._pending._begun
+    res = grader.grade("c", nb, "toylab.ipynb")  # not "b": its child is stopped, its slot given back
+    assert res["score"] == 6.0 and grader._pending is None and grader._slots.qsize() == grader.jobs
+    with pytest.raises(OSError):
+        session.sock.send(b"x")
+    grader.grade("a", nb, "toylab.ipynb", following=("b", other))
+    grader.discard_pending()
+    assert grader._pending is None and grader._slots.qsize() == grader.jobs

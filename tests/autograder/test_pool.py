@@ -1,19 +1,22 @@
 """Tests of autograder.pool's dispatch: every submission is graded once or reported lost, never both.
 
 The workers here are forked processes running a stand-in for a grading worker's loop (the same
-protocol as ``pool._fork_workers``: a task or ``None`` in, a result out).
+protocol as ``pool._fork_workers``: a stream of tasks ending in ``None``, the worker reading one
+ahead; a result out per task).
 """
 import os
 import threading
+import time
 from multiprocessing import Pipe
 
 from autograder import pool
 
 
-def _fake_workers(count, die_on=(), started=None):
+def _fake_workers(count, die_on=(), started=None, pause=0.0):
     """Fork ``count`` workers; a worker exits without answering on a student id in ``die_on``.
 
-    ``started`` (a pipe's sending end) hears every student id a worker receives, as it receives it.
+    ``started`` (a pipe's sending end) hears every student id a worker receives, as it receives it;
+    ``pause`` seconds pass before each answer.
     """
     workers = []
     for _ in range(count):
@@ -23,16 +26,18 @@ def _fake_workers(count, die_on=(), started=None):
             code = 0
             try:
                 parent.close()
-                while True:
-                    task = child.recv()
-                    if task is None:
-                        break
+                task = child.recv()
+                while task is not None:
+                    following = child.recv()  # the worker holds the next task while it grades one
                     sid, path = task
                     if started is not None:
                         started.send(sid)
                     if sid in die_on:
                         os._exit(3)
-                    child.send({"student_id": sid, "score": float(path)})
+                    time.sleep(pause)
+                    child.send({"student_id": sid, "score": float(path),
+                                "held": following[0] if following is not None else None})
+                    task = following
             except BaseException:
                 code = 1
             finally:
@@ -55,13 +60,15 @@ def test_every_submission_is_recorded_once_under_its_own_id():
     assert sorted(recorded) == sorted((sid, sid, float(i)) for sid, i in todo)
 
 
-def test_a_worker_that_dies_loses_only_the_submission_it_was_grading():
+def test_a_worker_that_dies_loses_the_submission_it_was_grading_and_nothing_is_dropped():
     todo = [(f"s{i}", i) for i in range(10)]
     recorded = []
     lost = pool._dispatch(_fake_workers(2, die_on={"s3"}), todo,
                           lambda result, sid: recorded.append(sid))
-    assert lost == ["s3"]
-    assert sorted(recorded) == sorted(sid for sid, _ in todo if sid != "s3")
+    # the one it held next goes back to the queue: graded by the other worker if that one is
+    # still grading, else reported lost (graded by the next run), never dropped or graded twice
+    assert lost[0] == "s3" and len(lost) <= 2
+    assert sorted(recorded + lost) == sorted(sid for sid, _ in todo)
 
 
 def test_when_every_worker_dies_the_rest_is_reported_lost_not_dropped():
@@ -92,3 +99,21 @@ def test_the_worker_has_its_next_submission_while_the_last_result_is_recorded():
     lost = pool._dispatch(workers, todo, record)
     assert lost == []
     assert "second" in seen_during_record
+
+
+def test_a_worker_holds_the_submission_after_the_one_it_grades():
+    """So that its child is forked and runs its cells while the checks of the current one run."""
+    todo = [(f"s{i}", i) for i in range(7)]
+    held = {}
+    lost = pool._dispatch(_fake_workers(1), todo, lambda result, sid: held.update({sid: result["held"]}))
+    assert lost == []
+    assert held == {f"s{i}": (f"s{i + 1}" if i < 6 else None) for i in range(7)}
+
+
+def test_the_submission_a_dead_worker_held_is_graded_by_another():
+    todo = [(f"s{i}", i) for i in range(8)]
+    recorded = []
+    # the other worker is still grading (it pauses) when the first dies on s0
+    lost = pool._dispatch(_fake_workers(2, die_on={"s0"}, pause=0.02), todo, lambda result, sid: recorded.append(sid))
+    assert lost == ["s0"]  # s1 was held by the worker that died on s0: graded elsewhere, not lost
+    assert sorted(recorded) == [f"s{i}" for i in range(1, 8)]
