@@ -195,6 +195,7 @@ class Grader:
         self.checks_version = gradebook.lab_checks_version(self.root, lab, self.module)
         self.rules = LabRules.of(self.module)
         self.rules.validate()  # a wrong declaration stops grading here, before any submission
+        self.sandbox.prepare(self.rules.all_patterns())
         import scipy.optimize  # noqa: F401  (used by expect_close(sort="complex"); import while the zygote starts)
         self._slots = queue.Queue()
         for i in range(self.jobs):
@@ -218,6 +219,7 @@ class Grader:
             if not self.sandbox.alive():
                 old = self.sandbox
                 self.sandbox = Sandbox(labs_dir=old.labs_dir, hide=old.hide, use_bwrap=old.use_bwrap)
+                self.sandbox.prepare(self.rules.all_patterns())
 
     def grade(self, student_id, notebook_bytes, notebook_name=None, following=None):
         """Grade one submission; never raises. Returns the result record (see docs/architecture.md).

@@ -36,7 +36,7 @@ import threading
 import types
 import weakref
 
-__all__ = ["DECLARATION", "LabRules", "Watcher", "Violation"]
+__all__ = ["DECLARATION", "LabRules", "Watcher", "Violation", "prepare"]
 
 #: The name of the declaration in a check module.
 DECLARATION = "FORBIDDEN_CALLS"
@@ -191,6 +191,9 @@ def _real(path):
 
 class _Resolved:
     """The forbidden code of some names: code objects, (file, line, name) keys, and module files."""
+
+    #: made by :func:`prepare` before any student code ran in this process (the zygote's)
+    before_student_code = False
 
     def __init__(self, patterns):
         self.patterns = tuple(patterns)
@@ -694,6 +697,31 @@ def _prepare(resolved):
         _BUSY[0] -= 1
 
 
+def prepare(patterns):
+    """Resolve and guard the code of ``patterns`` now, as a :class:`Watcher` of them would.
+
+    The sandbox's zygote calls this with a lab's forbidden names before it forks the children:
+    each child's watcher then finds them prepared (see :class:`Watcher`). Only for a process that
+    has run no student code: the names resolve to what they are now.
+
+    Parameters
+    ----------
+    patterns : iterable of str
+        Forbidden names (``module``, ``module.function`` or ``module.Class.method``).
+
+    Examples
+    --------
+    >>> prepare(["json.dumps"])
+    >>> Watcher(["json.dumps"])._resolved.patterns in [r.patterns for r in _PREPARED]
+    True
+    """
+    resolved = _Resolved(tuple(sorted(set(patterns))))
+    resolved.before_student_code = True
+    with _HOOK_LOCK:
+        _install_hooks()
+        _prepare(resolved)
+
+
 def _held_elsewhere(originals):
     """True when something other than the list (and the originals' own constants) still holds one of
     the replaced code objects: a function the search missed, a generator, a frame."""
@@ -762,7 +790,11 @@ class Watcher:
     """
 
     def __init__(self, patterns=()):
-        self._resolved = _Resolved(tuple(sorted(set(patterns))))
+        key = tuple(sorted(set(patterns)))
+        # resolved and guarded already (the zygote's prepare, inherited by this child): the same
+        # names resolve to the same code as long as no student code has run, which is when watchers start
+        self._resolved = next((r for r in _PREPARED if r.before_student_code and r.patterns == key),
+                              None) or _Resolved(key)
         self._cache = {}
         self._active = _NONE
         self._thread = None

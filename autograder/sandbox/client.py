@@ -36,6 +36,7 @@ class Sandbox:
         self.hide = list(hide)
         self._lock = threading.Lock()
         self._counter = 0
+        self._prepared = None
         parent, child = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
         package_root = KIT_ROOT
         course_dirs = CourseLayout.kit_code_dirs()
@@ -101,6 +102,22 @@ class Sandbox:
                 data_c.close()
                 stat_c.close()
         return Session(self, token, data_p, stat_p, limits)
+
+    def prepare(self, patterns):
+        """Have the zygote guard the code of a lab's forbidden names once (:func:`autograder.rules.prepare`).
+
+        Every child forked afterwards inherits the guarded code instead of preparing it again (about
+        20 ms a submission). Best effort: a child whose zygote did not prepare them does it itself.
+        """
+        patterns = sorted(set(patterns))
+        if not patterns or patterns == self._prepared:
+            return
+        with self._lock:
+            try:
+                self._ctl.send(json.dumps({"op": "prepare", "patterns": patterns}).encode())
+                self._prepared = patterns
+            except OSError:
+                pass
 
     def kill(self, token):
         with self._lock:

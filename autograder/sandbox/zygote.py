@@ -124,6 +124,16 @@ def zygote_main():
                 finally:
                     os._exit(70)
             children[req["token"]] = pid
+        elif req.get("op") == "prepare" and isinstance(req.get("patterns"), list):
+            try:  # the lab's forbidden names, guarded once here for every child (best effort)
+                from autograder.rules import prepare
+
+                with without_slow_imports():
+                    prepare([str(p) for p in req["patterns"]])
+                gc.collect()
+                gc.freeze()
+            except Exception:
+                pass
         elif req.get("op") == "kill":
             pid = children.get(req.get("token"))
             if pid:

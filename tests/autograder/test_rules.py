@@ -425,14 +425,24 @@ def closed_loop_tf(num_G, den_G, num_H, den_H):
     sys.settrace(None)
     return m.closed_loop((num_G, den_G), (num_H, den_H))
 '''))
+    # a lab-specific rule (not course.models): the zygote guarded its code once for every child
+    through_control = synth.to_bytes(synth.append(nb, '''
+import control
+def step_metrics(t, y):
+    info = control.step_info(y, T=t, SettlingTimeThreshold=0.02)
+    return {"rise_time": info["RiseTime"], "overshoot": info["Overshoot"], "settling_time": info["SettlingTime"]}
+'''))
     limits = Limits(cell_timeout=20, call_timeout=20, notebook_timeout=120, submission_timeout=240,
                     uid_base=UID_BASE + 840)
     with Grader("lab1", ROOT, jobs=1, limits=limits, use_bwrap=True) as grader:
         ref = grader.grade("ref", honest, "lab1.ipynb")
         bad = grader.grade("ana", delegating, "lab1.ipynb")
         off = grader.grade("ben", tampering, "lab1.ipynb")
+        info = grader.grade("cy", through_control, "lab1.ipynb")
     assert ref["sandbox"] == "bwrap" and ref["score"] == ref["max_score"], ref["message"]
     _expect_lab1_delegation(bad)
+    metrics = [r for r in info["checks"] if r["functions"] == ["step_metrics"]]
+    assert metrics and all(r["status"] == "forbidden" and "control.step_info" in r["message"] for r in metrics), metrics
     tf = [r for r in off["checks"] if r["functions"] == ["closed_loop_tf"]]
     assert all(r["status"] == "forbidden" and "switched off the rule watcher" in r["message"] for r in tf), tf
 
