@@ -44,7 +44,8 @@ class Sandbox:
         python = _venv_python()
         code = "import sys; sys.path.insert(0, %r); from autograder.sandbox import zygote_main; zygote_main()" % str(package_root)
         # the grader's pid is the last argument only so that tools can tell whose zygote this is
-        argv = [python, "-I", "-c", code, str(child.fileno()), "1" if self.use_bwrap else "0", f"grader={os.getpid()}"]
+        argv = [python, "-I", "-c", code, str(child.fileno()), "1" if self.use_bwrap else "0",
+                f"labs={self.labs_dir or ''}", f"grader={os.getpid()}"]
         if self.use_bwrap:
             argv = _bwrap_command(python, course_dirs, hide, self.labs_dir)[:-1] + argv
             env = None

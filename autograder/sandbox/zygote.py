@@ -13,6 +13,7 @@ import select
 import signal
 import socket
 import sys
+from pathlib import Path
 
 from autograder.sandbox.jail import _monitor
 from autograder.sandbox.linux import PR_SET_PDEATHSIG, _prctl
@@ -23,8 +24,21 @@ PRELOAD = ("numpy", "scipy", "scipy.signal", "scipy.linalg", "scipy.optimize", "
            "autograder.runner", "autograder.plain", "autograder.notebook")
 
 
-def _preload():
-    """Import and warm what every child needs (inherited, copy-on-write, by each fork)."""
+def _lab_mentions(labs_dir, word):
+    """True when a released notebook of the lab mentions ``word`` (or the lab's folder is unknown)."""
+    if not labs_dir:
+        return True
+    try:
+        return any(word in path.read_text(errors="ignore") for path in Path(labs_dir).glob("*.ipynb"))
+    except OSError:
+        return True
+
+
+def _preload(labs_dir=None):
+    """Import and warm what every child needs (inherited, copy-on-write, by each fork).
+
+    ``labs_dir``: the released lab; a warm-up only some labs need runs only for them.
+    """
     for name in PRELOAD:
         try:
             __import__(name)
@@ -61,12 +75,14 @@ def _preload():
         control.step_response(control.tf([1.0], [1.0, 2.0, 1.0]), np.linspace(0.0, 1.0, 20))
         import sympy
 
-        # sympy builds its Laplace rule tables at the first transform (0.1-0.3 s) and imports its
-        # code printers at the first lambdify: once here instead of in every child
-        t, s = sympy.symbols("t s", positive=True)
-        sympy.laplace_transform(t, t, s, noconds=True)
-        sympy.inverse_laplace_transform(1 / (s + 1), s, t)
-        sympy.lambdify(t, sympy.exp(-t), "numpy")(0.5)
+        if _lab_mentions(labs_dir, "sympy"):
+            # sympy builds its Laplace rule tables at the first transform (0.1-0.3 s) and imports
+            # its code printers at the first lambdify: once here instead of in every child (in
+            # the other labs a student who uses them pays it)
+            t, s = sympy.symbols("t s", positive=True)
+            sympy.laplace_transform(t, t, s, noconds=True)
+            sympy.inverse_laplace_transform(1 / (s + 1), s, t)
+            sympy.lambdify(t, sympy.exp(-t), "numpy")(0.5)
         from autograder import runner
 
         runner.read_notebook(b'{"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": '
@@ -82,13 +98,14 @@ def _preload():
 def zygote_main():
     """Entry point of the zygote: pre-import, then fork a monitor per spawn request."""
     ctl_fd, in_bwrap = int(sys.argv[1]), sys.argv[2] == "1"
+    labs_dir = next((a[len("labs="):] for a in sys.argv[3:] if a.startswith("labs=")), None) or None
     _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)  # the grader died: so does the zygote (bwrap or not)
     ctl = socket.socket(fileno=ctl_fd)
     os.environ.setdefault("MPLBACKEND", "Agg")
     from course.startup import without_slow_imports
 
     with without_slow_imports():   # the libraries skip it; a student's own import of it still works
-        _preload()
+        _preload(labs_dir)
     gc.collect()
     gc.freeze()  # keep the imported heap shared with the children (copy-on-write)
     features = {"in_bwrap": in_bwrap, "uid": os.getuid()}
