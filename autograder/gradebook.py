@@ -272,8 +272,8 @@ class GradebookWriter:
         self.released = released or {}
         with _quiet():
             self.gb = Gradebook(f"sqlite:///{Path(db).resolve()}", course_id)
-            self.gb.update_or_create_assignment(lab)
-            self.gb.update_or_create_notebook(self.nb_name, lab)
+            self._assignment = self.gb.update_or_create_assignment(lab)
+            self._notebook_id = self.gb.update_or_create_notebook(self.nb_name, lab).id
             # the rows of a submission are found by their cell's primary key, read here once: looking
             # each one up by name is a joined query per cell and submission
             self._grade_cell, self._solution_cell = {}, {}
@@ -309,15 +309,44 @@ class GradebookWriter:
                     raise
             gb.db.commit()
 
+    def _submission(self, sid, stamp):
+        """The student's submission of this lab and its notebook, created as ``Gradebook.add_submission``
+        would (every cell's rows) when missing; uncommitted: :meth:`write` commits once per batch
+        (nbgrader's own methods commit twice a result)."""
+        from nbgrader.api import Comment, Grade, Student, SubmittedAssignment, SubmittedNotebook
+
+        db, assignment = self.gb.db, self._assignment
+        student = db.get(Student, sid)
+        if student is None:
+            student = Student(id=sid)
+            db.add(student)
+        submission = (db.query(SubmittedAssignment).filter_by(assignment_id=assignment.id, student_id=sid)
+                      .one_or_none())
+        if submission is None:
+            submission = SubmittedAssignment(assignment=assignment, student=student,
+                                             **({"timestamp": stamp} if stamp else {}))
+            for notebook in assignment.notebooks:
+                nb = SubmittedNotebook(notebook=notebook, assignment=submission)
+                for cell in notebook.grade_cells:
+                    Grade(cell_id=cell.id, notebook=nb)
+                for cell in notebook.solution_cells:
+                    Comment(cell_id=cell.id, notebook=nb)
+                for cell in notebook.task_cells:
+                    Comment(cell_id=cell.id, notebook=nb)
+                    Grade(cell_id=cell.id, notebook=nb)
+            db.add(submission)
+        elif stamp:
+            submission.timestamp = stamp
+        # notebook_id is set at the flush; a row made just now knows its notebook object
+        nb = next(n for n in submission.notebooks if (n.notebook_id or n.notebook.id) == self._notebook_id)
+        return submission, nb
+
     def _write_one(self, rec, fresh=True):
         from nbgrader.api import Comment, Grade
 
-        gb, lab, nb_name = self.gb, self.lab, self.nb_name
+        gb, lab = self.gb, self.lab
         sid = rec["student_id"]
-        gb.update_or_create_student(sid)
-        stamp = _parse_timestamp(rec.get("timestamp"))
-        submission = gb.update_or_create_submission(lab, sid, **({"timestamp": stamp} if stamp else {}))
-        nb = gb.find_submission_notebook(nb_name, lab, sid)
+        submission, nb = self._submission(sid, _parse_timestamp(rec.get("timestamp")))
         grades = {g.cell_id: g for g in nb.grades}
         comments = {c.cell_id: c for c in nb.comments}
 

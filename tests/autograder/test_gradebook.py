@@ -64,3 +64,27 @@ def test_the_late_penalty_is_taken_from_the_scores_just_written(tmp_path):
     gradebook.sync_gradebook(db, "lab", {"s1": _result("s1", {"f": 1.0}, timestamp="2026-01-01 11:00:00 UTC")},
                              spec, late=late)
     assert _scores(db, "s1")[2:] == (1.0, None)
+
+
+def test_a_new_submission_gets_the_rows_nbgrader_gives_one(tmp_path):
+    """The writer makes a submission's rows itself (one commit a batch): the same rows as nbgrader's
+    ``add_submission``, task cells included (a course's gradebook may have them)."""
+    db = tmp_path / "gradebook.db"
+    spec = (NB, [("a", 2, ["f"])], [("w", 1, "markdown")])
+    with Gradebook(f"sqlite:///{db}") as gb:
+        gb.update_or_create_assignment("lab")
+        gb.update_or_create_notebook(NB, "lab")
+        gb.update_or_create_task_cell("t", NB, "lab", max_score=1.0, cell_type="markdown")
+    gradebook.sync_gradebook(db, "lab", {"ours": _result("ours", {"f": 2.0})}, spec)
+    with Gradebook(f"sqlite:///{db}") as gb:
+        gb.add_student("theirs")
+        gb.add_submission("lab", "theirs")
+
+        def rows(sid):
+            nb = gb.find_submission_notebook(NB, "lab", sid)
+            return (sorted((g.name, type(g.cell).__name__) for g in nb.grades),
+                    sorted((c.name, type(c.cell).__name__) for c in nb.comments))
+
+        assert rows("ours") == rows("theirs")
+        assert ("t", "TaskCell") in rows("ours")[0] and ("w", "SolutionCell") in rows("ours")[1]
+        assert gb.find_submission("lab", "ours").score == 2.0
