@@ -554,8 +554,9 @@ def pretension_for_joint_stiffness(finger, k_joint):
 def positive_null_vector(P):
     """A tendon-force direction ``h > 0`` with ``P^T h = 0`` (pulls every tendon, moves no joint).
 
-    Found by a linear programme (smallest ``sum(h)`` with ``h >= 1``), scaled so ``min(h) = 1``;
-    results are cached per coupling matrix.
+    The solution of a linear programme (smallest ``sum(h)`` with ``h >= 1``), scaled so ``min(h) = 1``;
+    when the null space of ``P^T`` is one-dimensional that is its direction scaled to ``min(h) = 1``
+    (read from the SVD), otherwise the programme is solved. Results are cached per coupling matrix.
 
     Parameters
     ----------
@@ -588,6 +589,15 @@ def _positive_null_vector(shape, data):
 def _solve_positive_null_vector(P):
     P = np.atleast_2d(np.asarray(P, float))
     m, n = P.shape
+    # A one-dimensional null space (m tendons on m - 1 independent joints, the usual finger) is a single
+    # direction v: the programme's feasible set is the ray t v with t >= 1 / min(v) when v > 0, so its answer,
+    # scaled to min 1, is v / min(v), read off the SVD without the solver. Any other case goes to the solver.
+    _, sv, vh = np.linalg.svd(P.T)
+    rank = int(np.sum(sv > max(m, n) * np.finfo(float).eps * (sv[0] if sv.size else 0.0)))
+    if m - rank == 1:
+        v = vh[-1] * np.sign(vh[-1].sum())
+        if v.min() > 1e-9 * v.max():
+            return v / v.min()
     res = scipy.optimize.linprog(np.ones(m), A_eq=P.T, b_eq=np.zeros(n), bounds=[(1, None)] * m, method="highs")
     if not res.success:
         raise ValueError(f"expected a coupling matrix with a positive null-space direction of P^T; "

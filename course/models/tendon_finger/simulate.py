@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import scipy.integrate
@@ -35,29 +36,37 @@ def _rhs(finger, tau, link_locked):
     return f
 
 
-def _held_torque_rhs(finger, link_locked):
+def _held_torque_rhs(finger, link_locked, q_locked=None):
     """``f(x, tau, out)``: writes the state derivative of :meth:`TendonFinger.accelerations` into ``out``.
 
     The same equations as :func:`_rhs` for a torque held over a sample, with the finger's arrays
     read once and no array allocated for the result (the sampled simulation makes about seven
-    calls per sample).
+    calls per sample). With ``link_locked`` the joints stay at ``q_locked`` and ``f`` writes only
+    the motor rows: the rows of ``q`` and ``q'`` in ``out`` must hold zeros (the caller's buffer).
     """
     m, n = finger.m, finger.n
+    mn = m + n
     r, P, law = finger.pulley, finger.coupling, finger.tendon
     B, d, c, v = finger.motor_inertia, finger.motor_viscous, finger.motor_coulomb, finger.coulomb_velocity
-    M, Dq = finger.link_inertia, finger.link_viscous
+    M_inv, Dq = np.linalg.inv(finger.link_inertia), finger.link_viscous
+
+    if link_locked:
+        # the joints do not move, so the tendons' joint-side stretch P q is one constant
+        Pq = P @ np.asarray(q_locked, float)
+
+        def f(x, tau, out):
+            theta_dot = x[mn:mn + m]
+            out[:m] = theta_dot
+            out[mn:mn + m] = (tau - r * law.force(r * x[:m] - Pq) - (d * theta_dot + c * np.tanh(theta_dot / v))) / B
+        return f
 
     def f(x, tau, out):
-        theta, q, theta_dot, q_dot = x[:m], x[m:m + n], x[m + n:2 * m + n], x[2 * m + n:]
-        force = law.force(r * theta - P @ q)
+        theta_dot, q_dot = x[mn:mn + m], x[mn + m:]
+        force = law.force(r * x[:m] - P @ x[m:mn])
         out[:m] = theta_dot
-        out[m + n:2 * m + n] = (tau - r * force - (d * theta_dot + c * np.tanh(theta_dot / v))) / B
-        if link_locked:     # a locked link keeps q' = q'' = 0
-            out[m:m + n] = 0.0
-            out[2 * m + n:] = 0.0
-        else:
-            out[m:m + n] = q_dot
-            out[2 * m + n:] = np.linalg.solve(M, P.T @ force - Dq * q_dot)
+        out[m:mn] = q_dot
+        out[mn:mn + m] = (tau - r * force - (d * theta_dot + c * np.tanh(theta_dot / v))) / B
+        out[mn + m:] = M_inv @ (P.T @ force - Dq * q_dot)
     return f
 
 
@@ -70,47 +79,73 @@ _EXPONENT = -1.0 / (_RK.error_estimator_order + 1)
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 
 
-def _rk45_hold(f, tau, x, t0, t1, rtol, atol):
-    """The state at ``t1`` of ``x' = f(x, tau)`` from ``x`` at ``t0``, stepped as ``solve_ivp`` does.
+class _HoldStepper:
+    """Steps the finger from sample to sample, each sample's torque held, as ``solve_ivp`` (RK45) does.
 
     ``solve_ivp(..., method="RK45", first_step=t1 - t0)`` per sample costs about 0.2 ms of set-up
-    alone; this loop takes the same steps (same tableau, error norm and step-size control, so the
+    alone; :meth:`hold` takes the same steps (same tableau, error norm and step-size control, so the
     same numbers up to rounding) without it. A step that shrinks below scipy's smallest, or a state
     that stops being finite, raises instead of returning a truncated state.
+
+    The derivative at the start of a sample is the previous sample's last stage (first-same-as-last)
+    with the change of the held torque added: the torque enters the motor accelerations as
+    ``tau / B`` and nothing else, so one of the seven evaluations per sample is saved.
     """
-    K = np.empty((_STAGES + 1, x.size))
-    root_size = np.sqrt(x.size)
-    y, t = x, t0
-    f(y, tau, K[0])
-    h_abs = t1 - t0
-    while t < t1:
-        min_step = 10 * abs(np.nextafter(t, np.inf) - t)
-        h_abs = max(h_abs, min_step)
-        rejected = False
-        while True:
-            if h_abs < min_step:
-                raise RuntimeError(f"the finger's integration step fell below {min_step:.3g} s at t = {t:.6g} s")
-            t_new = min(t + h_abs, t1)
-            h = t_new - t
-            h_abs = abs(h)
-            for s in range(1, _STAGES):
-                f(y + (_A_ROWS[s] @ K[:s]) * h, tau, K[s])
-            y_new = y + h * (_B @ K[:-1])
-            f(y_new, tau, K[-1])
-            scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
-            e = (_E @ K) * h / scale
-            err = np.sqrt(e @ e) / root_size
-            if err < 1:
-                factor = _MAX_FACTOR if err == 0 else min(_MAX_FACTOR, _SAFETY * err ** _EXPONENT)
-                h_abs *= min(1.0, factor) if rejected else factor
-                break
-            if not np.isfinite(err):
-                raise FloatingPointError(f"the finger's state is not finite at t = {t:.6g} s (the simulation diverged)")
-            h_abs *= max(_MIN_FACTOR, _SAFETY * err ** _EXPONENT)
-            rejected = True
-        t, y = t_new, y_new
-        K[0] = K[-1]    # first-same-as-last: the next step starts from f(y_new)
-    return y
+
+    def __init__(self, finger, link_locked, x0, rtol, atol):
+        m, n = finger.m, finger.n
+        self.f = _held_torque_rhs(finger, link_locked, np.asarray(x0, float)[m:m + n])
+        self.motor_rows = slice(m + n, 2 * m + n)
+        self.B = finger.motor_inertia
+        self.rtol, self.atol = rtol, atol
+        self.K = np.zeros((_STAGES + 1, 2 * (m + n)))   # zeros: a locked link's rows stay 0
+        self.tau = None      # the torque K[-1] was evaluated with, at the state hold() last returned
+        self.x = None
+        self.h = None
+
+    def hold(self, tau, x, t0, t1):
+        """The state at ``t1`` of ``x' = f(x, tau)`` from ``x`` at ``t0``."""
+        f, K, rtol, atol = self.f, self.K, self.rtol, self.atol
+        if self.tau is not None and x is self.x:
+            K[0] = K[-1]
+            K[0, self.motor_rows] += (tau - self.tau) / self.B
+        else:
+            f(x, tau, K[0])
+        root_size = math.sqrt(x.size)
+        y, t = x, t0
+        h_abs = t1 - t0
+        while t < t1:
+            min_step = 10 * abs(np.nextafter(t, np.inf) - t)
+            h_abs = max(h_abs, min_step)
+            rejected = False
+            while True:
+                if h_abs < min_step:
+                    raise RuntimeError(f"the finger's integration step fell below {min_step:.3g} s at t = {t:.6g} s")
+                t_new = min(t + h_abs, t1)
+                h = t_new - t
+                h_abs = abs(h)
+                if h != self.h:     # the tableau times h, kept while the step stays the same (every sample)
+                    self.h, self.hA, self.hB, self.hE = h, [row * h for row in _A_ROWS], _B * h, _E * h
+                hA = self.hA
+                for s in range(1, _STAGES):
+                    f(y + hA[s] @ K[:s], tau, K[s])
+                y_new = y + self.hB @ K[:-1]
+                f(y_new, tau, K[-1])
+                scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
+                e = (self.hE @ K) / scale
+                err = math.sqrt(e @ e) / root_size
+                if err < 1:
+                    factor = _MAX_FACTOR if err == 0 else min(_MAX_FACTOR, _SAFETY * err ** _EXPONENT)
+                    h_abs *= min(1.0, factor) if rejected else factor
+                    break
+                if not np.isfinite(err):
+                    raise FloatingPointError(f"the finger's state is not finite at t = {t:.6g} s (the simulation diverged)")
+                h_abs *= max(_MIN_FACTOR, _SAFETY * err ** _EXPONENT)
+                rejected = True
+            t, y = t_new, y_new
+            K[0] = K[-1]    # first-same-as-last: the next step starts from f(y_new)
+        self.tau, self.x = tau, y
+        return y
 
 
 def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CONTROL_DELAY,
@@ -177,25 +212,31 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
         sol = scipy.integrate.solve_ivp(rhs, (0.0, t_final), x, t_eval=t_eval, rtol=rtol, atol=atol, method="LSODA")
         ts, xs = sol.t, sol.y.T
         taus = np.array([law(z, reference(t)) for t, z in zip(ts, xs)])
+        refs = [np.atleast_1d(reference(t)) for t in ts]
     else:
         steps = int(round(t_final / sample_time))
         ts = np.arange(steps + 1) * sample_time
         xs = np.empty((steps + 1, x.size))
         taus = np.zeros((steps + 1, m))
-        held = _held_torque_rhs(fg, link_locked)
         x = np.asarray(x, float)
+        stepper = _HoldStepper(fg, link_locked, x, rtol, atol)
         pending = [law(x, reference(0.0))] * delay_samples  # as if the controller had run before t = 0
         xs[0] = x
+        refs = []      # the reference at each time point, as the controller was given it
         for k in range(steps):
-            pending.append(law(x, reference(ts[k])))
+            r_k = reference(ts[k])
+            refs.append(np.atleast_1d(np.array(r_k, dtype=float)))
+            pending.append(law(x, r_k))
             tau = pending.pop(0)
             taus[k] = tau
-            x = _rk45_hold(held, np.asarray(tau, float), x, ts[k], ts[k + 1], rtol, atol)
+            x = stepper.hold(np.asarray(tau, float), x, ts[k], ts[k + 1])
             xs[k + 1] = x
         taus[-1] = taus[-2] if steps else taus[-1]
-    refs = np.array([np.atleast_1d(reference(t)) for t in ts])
+        refs.append(np.atleast_1d(np.array(reference(ts[-1]), dtype=float)))
+    refs = np.array(refs)
     theta, q = xs[:, :m], xs[:, m:m + n]
-    force = np.array([fg.tendon_force(a, b) for a, b in zip(theta, q)])
+    # TendonFinger.tendon_force for every row at once: stretch E theta - P q, then the tendon law
+    force = fg.tendon.force(theta * fg.pulley - q @ fg.coupling.T)
     return TimeResponse(ts, q if mode == "position" else force, x=xs, u=taus,
                         signals={"theta": theta, "q": q, "theta_dot": xs[:, m + n:2 * m + n],
                                  "q_dot": xs[:, 2 * m + n:], "tau": taus, "force": force, "reference": refs})
