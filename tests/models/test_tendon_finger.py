@@ -95,6 +95,18 @@ def test_tendon_forces_reproduce_torque_and_keep_pulling(seed):
         assert alpha >= 5.0 - 1e-9
 
 
+@pytest.mark.parametrize("seed", [0, 1, 16])
+def test_positive_null_vector_is_the_null_direction_to_rounding(seed):
+    # four tendons on three joints built around a known direction h whose two smallest entries nearly tie: the
+    # linear programme (HiGHS, feasibility tolerance 1e-7) returned h wrong by 5e-5 for seeds 1 and 16, which
+    # failed a correct lab 5 tendon_forces against the kit's reference
+    rng = np.random.default_rng(seed)
+    h = np.array([2.1, 1.0, 1.00002, 2.5])
+    M = rng.normal(size=(3, 4)) * 5e-3
+    M -= np.outer(M @ h, h) / (h @ h)         # rows orthogonal to h: P^T h = 0 with P = M^T
+    np.testing.assert_allclose(tf.positive_null_vector(M.T), h, rtol=1e-12)
+
+
 def test_tendon_forces_small_torque_keeps_the_pretension(finger):
     f = tf.tendon_forces([0.02], finger.P, 20.0)
     np.testing.assert_allclose(f, [22.0, 18.0])
