@@ -425,6 +425,25 @@ def test_sampled_simulation_steps_as_solve_ivp_does(finger, link_locked, delay):
     assert np.ptp(out.x[:, 0]) > 1e-4       # the step moved the motors
 
 
+@pytest.mark.parametrize("delay", [1, 2])
+def test_sampled_simulation_with_a_law_that_refills_one_array(finger, delay):
+    # a law may return the same array every sample: the delayed torques and the stepper's memory of the held
+    # torque must be copies, or the run silently loses its delay or starts a sample from a stale derivative
+    ctrl = _ctrl(finger, omega=60.0)
+    ref = lambda t: np.array([20.0, 20.0]) + (12.0 if t >= 1e-3 else 0.0)   # noqa: E731
+    buffer = np.zeros(2)
+
+    def refilling(x, f_des):
+        buffer[:] = ctrl.motor_torque_for_forces(x, f_des)
+        return buffer
+    options = dict(mode="force", link_locked=True, delay_samples=delay)
+    fresh = tf.simulate(ctrl, 0.01, ref, law=ctrl.motor_torque_for_forces, **options)
+    refilled = tf.simulate(ctrl, 0.01, ref, law=refilling, **options)
+    np.testing.assert_array_equal(refilled.x, fresh.x)
+    np.testing.assert_array_equal(refilled.u, fresh.u)
+    assert np.ptp(fresh.x[:, 0]) > 1e-4
+
+
 def test_sampled_simulation_fails_loudly_when_it_diverges(finger):
     ctrl = _ctrl(finger)
     x0 = ctrl.equilibrium() + np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])   # joint far off the motors: huge stretch

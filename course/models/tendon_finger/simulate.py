@@ -144,7 +144,7 @@ class _HoldStepper:
                 rejected = True
             t, y = t_new, y_new
             K[0] = K[-1]    # first-same-as-last: the next step starts from f(y_new)
-        self.tau, self.x = tau, y
+        self.tau, self.x = tau.copy(), y   # a copy: a law may hand back one array it keeps refilling
         return y
 
 
@@ -154,7 +154,8 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
 
     Every ``sample_time`` the controller reads the state and computes the motor torques; they are
     applied ``delay_samples`` samples later and held until the next update. Between updates the
-    nonlinear model is integrated with :func:`scipy.integrate.solve_ivp`. With
+    nonlinear model is integrated with the RK45 steps :func:`scipy.integrate.solve_ivp` would take
+    (its tableau, error norm and step-size control). With
     ``sample_time=None`` the controller acts continuously, without delay.
 
     Parameters
@@ -220,16 +221,16 @@ def simulate(ctrl, t_final, reference, mode="position", x0=None, sample_time=CON
         taus = np.zeros((steps + 1, m))
         x = np.asarray(x, float)
         stepper = _HoldStepper(fg, link_locked, x, rtol, atol)
-        pending = [law(x, reference(0.0))] * delay_samples  # as if the controller had run before t = 0
+        pending = [np.array(law(x, reference(0.0)), dtype=float)] * delay_samples  # as if it had run before t = 0
         xs[0] = x
         refs = []      # the reference at each time point, as the controller was given it
         for k in range(steps):
             r_k = reference(ts[k])
             refs.append(np.atleast_1d(np.array(r_k, dtype=float)))
-            pending.append(law(x, r_k))
+            pending.append(np.array(law(x, r_k), dtype=float))   # a copy: it waits delay_samples samples
             tau = pending.pop(0)
             taus[k] = tau
-            x = stepper.hold(np.asarray(tau, float), x, ts[k], ts[k + 1])
+            x = stepper.hold(tau, x, ts[k], ts[k + 1])
             xs[k + 1] = x
         taus[-1] = taus[-2] if steps else taus[-1]
         refs.append(np.atleast_1d(np.array(reference(ts[-1]), dtype=float)))
