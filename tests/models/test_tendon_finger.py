@@ -95,6 +95,18 @@ def test_tendon_forces_reproduce_torque_and_keep_pulling(seed):
         assert alpha >= 5.0 - 1e-9
 
 
+@pytest.mark.parametrize("seed", [0, 1, 16])
+def test_positive_null_vector_is_the_null_direction_to_rounding(seed):
+    # four tendons on three joints built around a known direction h whose two smallest entries nearly tie: the
+    # linear programme (HiGHS, feasibility tolerance 1e-7) returned h wrong by 5e-5 for seeds 1 and 16, which
+    # failed a correct lab 5 tendon_forces against the kit's reference
+    rng = np.random.default_rng(seed)
+    h = np.array([2.1, 1.0, 1.00002, 2.5])
+    M = rng.normal(size=(3, 4)) * 5e-3
+    M -= np.outer(M @ h, h) / (h @ h)         # rows orthogonal to h: P^T h = 0 with P = M^T
+    np.testing.assert_allclose(tf.positive_null_vector(M.T), h, rtol=1e-12)
+
+
 def test_tendon_forces_small_torque_keeps_the_pretension(finger):
     f = tf.tendon_forces([0.02], finger.P, 20.0)
     np.testing.assert_allclose(f, [22.0, 18.0])
@@ -411,6 +423,25 @@ def test_sampled_simulation_steps_as_solve_ivp_does(finger, link_locked, delay):
     scale = np.abs(expected).max(axis=0) + 1e-300
     assert np.abs(out.x - expected).max(axis=0) / scale == pytest.approx(0.0, abs=1e-11)
     assert np.ptp(out.x[:, 0]) > 1e-4       # the step moved the motors
+
+
+@pytest.mark.parametrize("delay", [1, 2])
+def test_sampled_simulation_with_a_law_that_refills_one_array(finger, delay):
+    # a law may return the same array every sample: the delayed torques and the stepper's memory of the held
+    # torque must be copies, or the run silently loses its delay or starts a sample from a stale derivative
+    ctrl = _ctrl(finger, omega=60.0)
+    ref = lambda t: np.array([20.0, 20.0]) + (12.0 if t >= 1e-3 else 0.0)   # noqa: E731
+    buffer = np.zeros(2)
+
+    def refilling(x, f_des):
+        buffer[:] = ctrl.motor_torque_for_forces(x, f_des)
+        return buffer
+    options = dict(mode="force", link_locked=True, delay_samples=delay)
+    fresh = tf.simulate(ctrl, 0.01, ref, law=ctrl.motor_torque_for_forces, **options)
+    refilled = tf.simulate(ctrl, 0.01, ref, law=refilling, **options)
+    np.testing.assert_array_equal(refilled.x, fresh.x)
+    np.testing.assert_array_equal(refilled.u, fresh.u)
+    assert np.ptp(fresh.x[:, 0]) > 1e-4
 
 
 def test_sampled_simulation_fails_loudly_when_it_diverges(finger):
