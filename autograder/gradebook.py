@@ -199,6 +199,30 @@ def _parse_timestamp(text):
         return None
 
 
+_REVISION = re.compile(r"""^(down_revision|revision)\s*=\s*(?:'([0-9a-f]+)'|"([0-9a-f]+)"|None)\s*$""", re.M)
+
+
+def _head_of_migrations(folder):
+    """The one revision no migration script in ``folder`` revises, read off the scripts' text
+    (importing alembic to ask costs 0.2 s), or ``None`` when that is not a single plain chain."""
+    revisions, parents = set(), set()
+    try:
+        for name in os.listdir(folder):
+            if not name.endswith(".py"):
+                continue
+            with open(os.path.join(folder, name), encoding="utf-8") as fh:
+                found = dict((key, a or b or None) for key, a, b in _REVISION.findall(fh.read()))
+            if "revision" not in found or "down_revision" not in found:
+                return None  # a script this reading does not understand (a merge, a tuple): ask alembic
+            revisions.add(found["revision"])
+            if found["down_revision"]:
+                parents.add(found["down_revision"])
+    except OSError:
+        return None
+    heads = revisions - parents
+    return heads.pop() if len(heads) == 1 and parents <= revisions else None
+
+
 def _use_inprocess_alembic_head():
     """Let nbgrader read its schema version in this process instead of running the ``alembic`` script.
 
@@ -214,12 +238,16 @@ def _use_inprocess_alembic_head():
     original = api.get_alembic_version
 
     def head():
+        scripts = os.path.join(os.path.dirname(nbgrader.__file__), "alembic")
+        found = _head_of_migrations(os.path.join(scripts, "versions"))
+        if found is not None:
+            return found
         try:
             from alembic.config import Config
             from alembic.script import ScriptDirectory
 
             cfg = Config()
-            cfg.set_main_option("script_location", os.path.join(os.path.dirname(nbgrader.__file__), "alembic"))
+            cfg.set_main_option("script_location", scripts)
             return ScriptDirectory.from_config(cfg).get_current_head()
         except Exception:
             return original()

@@ -6,6 +6,10 @@ from autograder import gradebook
 
 NB = "lab.ipynb"
 
+# the tests open gradebooks with nbgrader's own class too: its schema version comes from this
+# process, as in course grade (nbgrader's way runs an `alembic` script, not on PATH under pytest)
+gradebook._use_inprocess_alembic_head()
+
 
 def _result(sid, points, answers=None, timestamp=None):
     checks = [{"functions": [name], "points": p} for name, p in points.items()]
@@ -88,3 +92,25 @@ def test_a_new_submission_gets_the_rows_nbgrader_gives_one(tmp_path):
         assert rows("ours") == rows("theirs")
         assert ("t", "TaskCell") in rows("ours")[0] and ("w", "SolutionCell") in rows("ours")[1]
         assert gb.find_submission("lab", "ours").score == 2.0
+
+
+def test_the_schema_version_read_off_nbgrader_s_migrations_is_alembic_s_head(tmp_path):
+    import os
+
+    import nbgrader
+    from alembic.config import Config
+    from alembic.script import ScriptDirectory
+
+    scripts = os.path.join(os.path.dirname(nbgrader.__file__), "alembic")
+    cfg = Config()
+    cfg.set_main_option("script_location", scripts)
+    assert gradebook._head_of_migrations(os.path.join(scripts, "versions")) == \
+        ScriptDirectory.from_config(cfg).get_current_head()
+    # what this reading does not understand goes to alembic: two heads, an annotated script
+    (tmp_path / "a.py").write_text("revision = 'aa'\ndown_revision = None\n")
+    (tmp_path / "b.py").write_text("revision = 'bb'\ndown_revision = 'aa'\n")
+    assert gradebook._head_of_migrations(tmp_path) == "bb"
+    (tmp_path / "c.py").write_text("revision = 'cc'\ndown_revision = 'aa'\n")
+    assert gradebook._head_of_migrations(tmp_path) is None
+    (tmp_path / "c.py").write_text("revision: str = 'cc'\ndown_revision: str = 'bb'\n")
+    assert gradebook._head_of_migrations(tmp_path) is None
