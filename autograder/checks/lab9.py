@@ -18,6 +18,7 @@ Input design (every check draws its values from its own per-student stream, ``rn
   steady-state error (before and after the disturbance) are measured on the simulated response and
   compared with limits derived from the reference controller on the same arm.
 """
+import functools
 import math
 
 import numpy as np
@@ -39,9 +40,12 @@ FORBIDDEN_CALLS = {
                           "control.damp"),
 }
 
-#: Control period of the lab (s) and the simulator's physics step (s).
+#: Control period of the lab (s) and the simulator's physics step (s). The physics step is the control
+#: period (the scene integrates it in two pymunk sub-steps of 5 ms): a step of 2 ms cost five times the
+#: physics for the same verdicts (the overshoot moves by < 0.1 % points, the settling time by ~1 ms, both
+#: far inside the limits' margins, and reference and student run in the same simulator).
 TS = 0.01
-DT = 0.002
+DT = TS
 #: Length of each phase of the simulated run (s): the step, then the disturbance.
 PHASE = 2.0
 #: Steady-state error allowed at the end of each phase (rad).
@@ -177,12 +181,25 @@ def response_figures(task, t, theta):
 
 def limits(task):
     """The limits a correct PID meets on this arm: the reference controller's figures with a margin."""
+    return dict(_limits(_task_key(task)))
+
+
+def _task_key(task):
+    arm, p = task["arm"], task["params"]
+    return (tuple(sorted(arm.items())), task["r"], task["tau_d"], tuple(sorted(p.items())), DT, PHASE)
+
+
+@functools.lru_cache(maxsize=64)
+def _limits(key):
+    """Limits of one task, cached: they depend on the task only (the same student graded again, course check)."""
+    arm, r, tau_d, params, _, _ = key
+    task = {"arm": dict(arm), "r": r, "tau_d": tau_d, "params": dict(params)}
     t, theta, _ = simulate(task, ref.pid_step)
     fig = response_figures(task, t, theta)
     # a slow, saturated arm may still be SS_TOL away at the end of a phase with the reference itself
     # (1 id in 1,000 in the reference sweep): the error limit is then twice the reference's own
-    return {"overshoot": fig["overshoot"] + 2.0, "settling_time": 1.1 * fig["settling_time"] + 2 * TS,
-            "error": max(SS_TOL, 2.0 * abs(fig["error_before"]), 2.0 * abs(fig["error_after"]))}
+    return tuple({"overshoot": fig["overshoot"] + 2.0, "settling_time": 1.1 * fig["settling_time"] + 2 * TS,
+                  "error": max(SS_TOL, 2.0 * abs(fig["error_before"]), 2.0 * abs(fig["error_after"]))}.items())
 
 
 def _check_simulated(student, rng, hidden):
