@@ -41,9 +41,12 @@ FORBIDDEN_CALLS = {
 }
 
 #: Control period of the lab (s) and the simulator's physics step (s). The physics step is the control
-#: period (the scene integrates it in two pymunk sub-steps of 5 ms): a step of 2 ms cost five times the
-#: physics for the same verdicts (the overshoot moves by < 0.1 % points, the settling time by ~1 ms, both
-#: far inside the limits' margins, and reference and student run in the same simulator).
+#: period (the scene integrates it in two pymunk sub-steps of 5 ms; a step of 2 ms cost five times the
+#: physics). Reference and student run in the same simulator, so the limits move with it: over 300 tasks
+#: the reference's overshoot moved by 0.004 % points (median; at most 0.25: the record is sampled every
+#: 10 ms) and its settling time by 1 ms (median; 99 % within 25 ms, once 0.23 s where the peak sat at the
+#: 2 % band's edge); over 160 ids the 7 PID mutants, 2 alternatives and the reference kept all 3,200
+#: verdicts of the two simulator checks but one, a mutant right at its settling limit, now caught.
 TS = 0.01
 DT = TS
 #: Length of each phase of the simulated run (s): the step, then the disturbance.
