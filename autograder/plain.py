@@ -54,6 +54,16 @@ class PlainError(TypeError):
     """A value is not plain data (or an encoded value is malformed)."""
 
 
+_INT_BOUND = [None, None]  # [digits, 10 ** digits]: the power is a big-integer computation
+
+
+def _int_bound():
+    digits = LIMITS["int_digits"]
+    if _INT_BOUND[0] != digits:
+        _INT_BOUND[:] = [digits, 10 ** digits]
+    return _INT_BOUND[1]
+
+
 class _Budget:
     def __init__(self):
         self.nodes = 0
@@ -77,7 +87,18 @@ def _enc_float(x):
     return {_TAG: "float", "v": "nan" if math.isnan(x) else ("inf" if x > 0 else "-inf")}
 
 
+#: dtypes an array keeps as it is (native little-endian): their code in the plain form
+_NATIVE_CODES = {np.dtype(f"<{code}") if code != "b1" else np.dtype("?"): code
+                 for code in ("b1", "i1", "i2", "i4", "i8", "u1", "u2", "u4", "u8", "f2", "f4", "f8", "c8", "c16")}
+
+
 def _enc_array(arr):
+    if type(arr) is np.ndarray and arr.flags.c_contiguous:
+        code = _NATIVE_CODES.get(arr.dtype)
+        if code is not None:  # the common case: nothing to convert
+            if arr.nbytes > LIMITS["array_bytes"]:
+                raise PlainError(f"an array of {arr.nbytes} bytes (the limit is {LIMITS['array_bytes']})")
+            return {"dtype": code, "shape": list(arr.shape), "b64": base64.b64encode(arr.tobytes()).decode("ascii")}
     arr = np.asarray(arr)
     if arr.dtype == object:
         flat = list(arr.ravel())
@@ -147,6 +168,11 @@ def _is_control(obj):
 
 def _encode(obj, budget, depth):
     budget.tick(depth)
+    t = type(obj)
+    if t is float:  # the common cases first; subclasses (numpy's float64) go the long way below
+        return obj if math.isfinite(obj) else _enc_float(obj)
+    if t is np.ndarray:
+        return {_TAG: "ndarray", **_enc_array(obj)}
     if obj is None or obj is True or obj is False:
         return obj
     if isinstance(obj, bool):
@@ -159,7 +185,7 @@ def _encode(obj, budget, depth):
         raise PlainError(f"a numpy {type(obj).__name__}")
     if isinstance(obj, int):
         value = int.__int__(obj)
-        if abs(value) >= 10 ** LIMITS["int_digits"]:
+        if abs(value) >= _int_bound():
             raise PlainError("an integer with too many digits")
         return value
     if isinstance(obj, float):
@@ -246,6 +272,10 @@ def _dec_float(x):
     raise PlainError("malformed float")
 
 
+_DECODE_DTYPES = {code: (dtype, dtype.newbyteorder("="))
+                  for code, dtype in ((c, np.dtype("<" + c if c != "b1" else "?")) for c in _DTYPES)}
+
+
 def _dec_array(node):
     if not (isinstance(node, dict) and {"dtype", "shape", "b64"} <= set(node)):
         raise PlainError("malformed array")
@@ -254,7 +284,7 @@ def _dec_array(node):
         raise PlainError("malformed array")
     if len(shape) > 32 or not all(type(n) is int and 0 <= n for n in shape):
         raise PlainError("malformed array shape")
-    dtype = np.dtype("<" + code if code != "b1" else "?")
+    dtype, native = _DECODE_DTYPES[code]
     count = math.prod(shape)
     if count * dtype.itemsize > LIMITS["array_bytes"]:
         raise PlainError("array too large")
@@ -264,7 +294,7 @@ def _dec_array(node):
         raise PlainError("malformed array data") from None
     if len(raw) != count * dtype.itemsize:
         raise PlainError("array data does not match its shape")
-    arr = np.frombuffer(raw, dtype=dtype).reshape(shape).astype(dtype.newbyteorder("="), copy=True)
+    arr = np.frombuffer(raw, dtype=dtype).reshape(shape).astype(native, copy=True)
     return arr
 
 
@@ -343,7 +373,7 @@ def _decode(node, budget, depth):
     budget.tick(depth)
     t = type(node)
     if node is None or t is bool or t is int:
-        if t is int and abs(node) >= 10 ** LIMITS["int_digits"]:
+        if t is int and abs(node) >= _int_bound():
             raise PlainError("integer too large")
         return node
     if t is float:

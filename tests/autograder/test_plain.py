@@ -108,3 +108,23 @@ def test_malformed_trees_are_refused(tree):
 
 def test_dumps_is_json():
     assert json.loads(plain.dumps({"x": np.arange(2.0)}))["$"] == "dict"
+
+
+def test_the_integer_digit_limit_follows_a_changed_limit(monkeypatch):
+    assert to_plain(10 ** 50) == 10 ** 50
+    monkeypatch.setitem(plain.LIMITS, "int_digits", 3)
+    assert to_plain(999) == 999 and from_plain(999) == 999
+    with pytest.raises(PlainError):
+        to_plain(1000)
+    with pytest.raises(PlainError):
+        from_plain(-1000)
+
+
+@pytest.mark.parametrize("code", ["?", "<i1", "<i4", "<i8", "<u2", "<f2", "<f4", "<f8", "<c8", "<c16"])
+def test_an_array_as_stored_or_strided_or_big_endian_encodes_as_its_native_copy(code):
+    base = np.arange(12).reshape(3, 4).astype(code)
+    plain_form = to_plain(base)
+    for other in (base.T.copy().T, base.astype(np.dtype(code).newbyteorder(">")), np.asfortranarray(base)):
+        assert to_plain(other) == plain_form
+    back = from_plain(plain_form)
+    assert back.dtype == base.dtype and np.array_equal(back, base)
