@@ -88,12 +88,17 @@ def delay_characteristic_derivative(s, a, K, t0):
 def _newton(seeds, a, K, t0, iterations=60):
     """Vectorised Newton iteration on f; returns the points it converged to."""
     s = np.asarray(seeds, dtype=complex).copy()
+    live = np.arange(s.size)   # the points still moving: a converged one is left where it stopped
     with np.errstate(all="ignore"):
         for _ in range(iterations):
-            step = delay_characteristic(s, a, K, t0) / delay_characteristic_derivative(s, a, K, t0)
+            x = s[live]
+            e = K * np.exp(-x * t0)   # one exponential serves f and f'
+            step = (x * x + a * x + e) / (2.0 * x + a - t0 * e)
             step[~np.isfinite(step)] = 0.0
-            s = s - step
-            if np.all(np.abs(step) <= 1e-15 * (1.0 + np.abs(s))):
+            x = x - step
+            s[live] = x
+            live = live[np.abs(step) > 1e-15 * (1.0 + np.abs(x))]
+            if not live.size:
                 break
         # Converged means the residual is tiny compared with the size of the terms that cancel.
         scale = np.abs(s) ** 2 + abs(a) * np.abs(s) + abs(K) * np.abs(np.exp(-s * t0))
@@ -105,7 +110,7 @@ def _newton(seeds, a, K, t0, iterations=60):
 def _unique_conjugate_closed(roots, tol=1e-8):
     """Merge duplicates, make conjugate pairs exact, and sort rightmost first (upper half first)."""
     kept = []
-    for r in roots:
+    for r in np.asarray(roots, dtype=complex).tolist():   # Python complex: about half the time of numpy scalars
         if abs(r.imag) <= tol * (1.0 + abs(r)):
             r = complex(r.real, 0.0)
         elif r.imag < 0:
