@@ -211,12 +211,49 @@ def test_zoh_plant_matches_the_closed_form_coefficients():
     np.testing.assert_allclose(den / den[0], [1.0, -(1 + p), p], rtol=1e-9)
 
 
+def _exact_zoh_coefficients(a, T):
+    """The ZOH plant's numerator of 1/(s(s+a)) in 40-digit arithmetic (the closed form above, no cancellation)."""
+    import mpmath
+
+    with mpmath.workdps(40):
+        a, T = mpmath.mpf(a), mpmath.mpf(T)
+        if a == 0:
+            return [float(T ** 2 / 2), float(T ** 2 / 2)]
+        p = mpmath.exp(-a * T)
+        return [float((a * T - 1 + p) / a ** 2), float((1 - p - a * T * p) / a ** 2)]
+
+
+@pytest.mark.parametrize("a, T", [(2.0, 0.1), (0.8, 0.02), (4.0, 0.4), (3.0, 2.0), (300.0, 1e-4), (1e-3, 1e-4),
+                                  (0.0, 0.1), (-0.5, 0.2)])
+def test_zoh_plant_is_the_exact_sampling(a, T):
+    # closed form, or python-control below |a T| = 1e-6 (a = 0 included): exact to 1e-12 resp. 1e-6 relative
+    G = L.discrete_open_loop(a, 1.0, T, d=0)
+    num, den = np.squeeze(G.num[0][0]), np.squeeze(G.den[0][0])
+    np.testing.assert_allclose(num / den[0], _exact_zoh_coefficients(a, T), rtol=1e-12 if abs(a * T) >= 1e-6 else 1e-6)
+    p = np.exp(-a * T)
+    np.testing.assert_allclose(den / den[0], [1.0, -(1 + p), p], rtol=1e-12)
+    assert G.dt == T
+
+
+def test_zoh_plant_matches_python_control_sample_system_on_the_lab_range():
+    z = np.exp(1j * np.array([0.3, 1.0, 2.0, 3.0]))
+    for a in (0.8, 2.0, 4.0):
+        for T in (0.02, 0.1, 0.4):
+            ref = ct.sample_system(ct.tf([1.7], [1.0, a, 0.0]), T, method="zoh")
+            np.testing.assert_allclose(L.discrete_open_loop(a, 1.7, T)(z), ref(z), rtol=1e-10)
+
+
 @pytest.mark.parametrize("d", [0, 1, 3])
-def test_discrete_poles_match_python_control_feedback(d):
-    poles = L.discrete_closed_loop(2.0, 3.0, 0.1, d).poles()
-    np.testing.assert_allclose(np.sort_complex(poles), np.sort_complex(L.discrete_poles(2.0, 3.0, 0.1, d)),
-                               atol=1e-9)
+def test_discrete_loops_match_python_control_feedback(d):
+    a, K, T = 2.0, 3.0, 0.1
+    ref = ct.feedback(ct.sample_system(ct.tf([K], [1.0, a, 0.0]), T, method="zoh") * ct.tf([1.0], [1.0] + [0.0] * d, T), 1)
+    poles = L.discrete_closed_loop(a, K, T, d).poles()
+    np.testing.assert_allclose(np.sort_complex(poles), np.sort_complex(ref.poles()), atol=1e-9)
+    np.testing.assert_allclose(np.sort_complex(poles), np.sort_complex(L.discrete_poles(a, K, T, d)), atol=1e-9)
     assert poles.size == d + 2
+    z = np.exp(1j * np.array([0.3, 1.0, 2.0, 3.0]))
+    np.testing.assert_allclose(L.discrete_closed_loop(a, K, T, d)(z), ref(z), rtol=1e-9)
+    np.testing.assert_allclose(L.discrete_open_loop(a, K, T, d)(z), (ref / (1 - ref))(z), rtol=1e-9)
 
 
 def test_largest_stable_gain_without_delay_matches_jury():

@@ -2,6 +2,8 @@
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import control as ct
 
@@ -92,6 +94,12 @@ def pade_error(t0, order, omega):
     return np.abs(np.exp(-jw * t0) - approx)
 
 
+@functools.lru_cache(maxsize=64)
+def _rightmost_root(a, K, t0):
+    """The rightmost root of the delayed loop, kept: orders for several tolerances share it."""
+    return complex(delay_roots(a, K, t0, n=1)[0])
+
+
 def pade_order_for_accuracy(a, K, t0, tol, max_order=20):
     """Return the smallest Padé order whose rightmost closed-loop root is within ``tol`` of the true one.
 
@@ -111,7 +119,7 @@ def pade_order_for_accuracy(a, K, t0, tol, max_order=20):
     >>> pade_order_for_accuracy(2.0, 0.5, 0.0, 1e-9)
     1
     """
-    true = delay_roots(a, K, t0, n=1)[0]
+    true = _rightmost_root(float(a), float(K), float(t0))
     for order in range(1, int(max_order) + 1):
         approx = pade_roots(a, K, t0, order)
         # The Padé root nearest to the true rightmost one (the model may add spurious roots).
