@@ -54,9 +54,10 @@ def _zoh_unit_plant(a, T):
     """Numerator and denominator of the ZOH-sampled ``1/(s(s+a))`` (the loop gain scales the numerator).
 
     In closed form, with ``p = exp(-a T)``: ``((a T - 1 + p) z + (1 - p - a T p)) / (a^2 (z - 1)(z - p))``,
-    ``1 - p`` taken with ``expm1`` (a tenth of the time of ``control.sample_system``, and nearer the exact
-    coefficients: 3e-14 against its 3e-8 for 0.01 <= a T < 2). Below ``|a T| = 1e-6`` (``a = 0`` too) the two
-    differences cancel, and ``control.sample_system`` does the sampling.
+    ``1 - p`` taken with ``expm1``: 1.4 us against 0.36 ms for ``control.sample_system``, and nearer the
+    exact coefficients (relative error 3e-14 against python-control's up to 3e-8 for 0.01 <= a T < 2 and
+    a up to 3000; 2e-12 on the lab's range). Below ``|a T| = 1e-6`` (``a = 0`` too) the two differences
+    cancel, and ``control.sample_system`` does the sampling.
     """
     aT = a * T
     if abs(aT) < 1e-6:
@@ -114,7 +115,7 @@ def discrete_closed_loop(a, K, T, d=0):
     """Return the sampled closed loop ``L / (1 + L)`` with ``L`` from :func:`discrete_open_loop`.
 
     Built from the polynomials, ``K num(z) / (z^d den(z) + K num(z))``: what ``control.feedback(L, 1)``
-    returns, in a tenth of its time.
+    returns, in a twentieth of its time.
 
     Parameters
     ----------
