@@ -305,9 +305,17 @@ def test_residues_hidden(student, rng):
 # ---------------------------------------------------------------------------------------------
 
 def _arm_cases(rng):
-    """(K, a) exact: underdamped, critically damped and overdamped."""
+    """(K, a) exact: underdamped, critically damped and overdamped, every pole rational.
+
+    The poles are -a/2 +- sqrt(a^2/4 - K); K = a^2/4 + w^2 (underdamped) or a^2/4 - d^2 (overdamped)
+    with w, d rational multiples of a/2 keeps the square root rational. sympy inverts such a loop in
+    about 30 ms; with a surd in the poles (sqrt(15), say) it takes 130-170 ms of the student's time.
+    The damping ratios span the same ranges as draws of K/(a^2/4) in [2, 6] and [1/4, 3/4] did.
+    """
     a = _rational(rng, 1, 4, 2)
-    return [(a**2 / 4 * _rational(rng, 2, 6), a), (a**2 / 4, a), (a**2 / 4 * _rational(rng, 1, 3) / 4, a)]
+    w = a / 2 * sympy.Rational(int(rng.integers(4, 10)), 4)    # w/(a/2) in [1, 9/4]: zeta in [0.41, 0.71]
+    d = a / 2 * sympy.Rational(int(rng.integers(4, 8)), 8)     # d/(a/2) in [1/2, 7/8]: zeta in [1.15, 2.07]
+    return [(a**2 / 4 + w**2, a), (a**2 / 4, a), (a**2 / 4 - d**2, a)]
 
 
 def _arm_transform(K, a):
