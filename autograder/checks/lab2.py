@@ -19,6 +19,8 @@ Input design (drawn per student, plus fixed cases every student gets):
 * ``initial_final_values``: final values that are not 1 (c z / (p q)), zero, none because of an
   oscillation (poles on the imaginary axis), a growing mode, and a double pole at s = 0.
 """
+import functools
+
 import numpy as np
 import scipy.linalg
 import sympy
@@ -53,6 +55,10 @@ def _values(expr, name, points, what, inputs):
     others = sorted({str(x) for x in symbols} - {name})
     if others:
         fail(f"expected a function of {name} only, but the result contains {others}", what=what, inputs=inputs)
+    if symbols and all(isinstance(p, (int, float)) and p > 0 for p in points):
+        # Heaviside(t) is exactly 1 at every point here (all > 0); evalf has no rule for it and goes a
+        # slow way round (5-10x the time of the rest of an inverse transform's value)
+        expr = expr.xreplace({sympy.Heaviside(x): sympy.S.One for x in symbols})
     out = []
     for p in points:
         point = sympy.sympify(p)
@@ -71,12 +77,34 @@ def _values(expr, name, points, what, inputs):
     return np.array(out)
 
 
+def _frozen(array):
+    """``array`` made read-only: a cached reference is shared by every submission a worker grades."""
+    array.flags.writeable = False
+    return array
+
+
+@functools.lru_cache(maxsize=512)
+def _expected_values(expr, name, points):
+    """The values of a reference expression (built by the checks, never by a student) at ``points``.
+
+    Cached: the fixed cases recur in every submission and the drawn ones in many, and a grading
+    worker evaluates them once instead of once per submission.
+    """
+    return _frozen(_values(expr, name, points, "the reference", {}))
+
+
 def _numeric_inverse(F, times):
     """f(t) of a strictly proper rational F(s) at ``times``: the impulse response c^T e^{A t} b.
 
     A controllable canonical realisation of F and scipy's matrix exponential: an independent method
-    (no partial fractions, no sympy transform), exact to rounding for repeated poles too.
+    (no partial fractions, no sympy transform), exact to rounding for repeated poles too. Cached per
+    (F, times) for the reason given in :func:`_expected_values`.
     """
+    return _numeric_inverse_cached(F, tuple(float(x) for x in times))
+
+
+@functools.lru_cache(maxsize=512)
+def _numeric_inverse_cached(F, times):
     # no cancel(): a factor common to num and den leaves a non-minimal realisation of the same F(s),
     # whose impulse response is the same
     num, den = sympy.together(F).as_numer_denom()
@@ -91,7 +119,7 @@ def _numeric_inverse(F, times):
     A[1:, :-1] = np.eye(order - 1)
     c = np.concatenate([np.zeros(order - n.size), n])
     # one call for every time (expm takes a stack of matrices)
-    return scipy.linalg.expm(A[None] * np.array(times, dtype=float)[:, None, None])[:, :, 0] @ c
+    return _frozen(scipy.linalg.expm(A[None] * np.array(times, dtype=float)[:, None, None])[:, :, 0] @ c)
 
 
 def _expect_same_function(got, expected, name, points, what, inputs, hint=None):
@@ -99,7 +127,7 @@ def _expect_same_function(got, expected, name, points, what, inputs, hint=None):
     if isinstance(expected, np.ndarray):
         exp_values = expected.astype(complex)
     else:
-        exp_values = _values(expected, name, points, what, inputs)
+        exp_values = _expected_values(expected, name, tuple(points))
     got_values = _values(got, name, points, what, inputs)
     shown = ", ".join(f"{p:g}" if isinstance(p, float) else str(p) for p in points)
     expect_close(got_values, exp_values, rtol=1e-7, atol=1e-10,
@@ -249,8 +277,15 @@ def _partial_fraction_terms(num, den):
     """``{(pole, power): coefficient}`` of num/den by matching coefficients (a linear solve, no sympy.apart).
 
     num/den = sum c_pk / (s - p)^k  <=>  num = sum c_pk den / (s - p)^k, a square linear system in the c_pk;
-    the poles are sympy's exact roots of den (integers here), the solve is in floating point.
+    the poles are sympy's exact roots of den (integers here), the solve is in floating point. Cached
+    per (num, den) for the reason given in :func:`_expected_values`; each caller gets its own dict.
     """
+    return dict(_partial_fraction_terms_cached(tuple(num), tuple(den)))
+
+
+@functools.lru_cache(maxsize=512)
+def _partial_fraction_terms_cached(num, den):
+    num, den = list(num), list(den)
     D = sympy.Poly(den, s)
     roots = [(complex(p), int(m)) for p, m in sympy.roots(D).items()]
     degree, lead = D.degree(), float(D.LC())
@@ -265,7 +300,7 @@ def _partial_fraction_terms(num, den):
     rhs = np.concatenate([np.zeros(degree - rhs.size, dtype=complex), rhs])
     coefficients = np.linalg.solve(np.array(columns).T, rhs)
     scale = max(1.0, float(np.max(np.abs(coefficients))))
-    return {key: value for key, value in zip(keys, coefficients) if abs(value) > 1e-12 * scale}
+    return tuple((key, complex(value)) for key, value in zip(keys, coefficients) if abs(value) > 1e-12 * scale)
 
 
 def _check_residues(student, num, den):
