@@ -7,7 +7,8 @@ The expected values are computed without sympy's transforms (which cost about 0.
 what a student calls too): forward transforms from the table in closed form, inverse transforms
 numerically as the impulse response c^T e^{A t} b of a state-space realisation, partial fractions by
 a linear solve, initial and final values in closed form per case. ``tests/autograder/
-test_check_references.py`` compares each with course.models.laplace.
+test_check_references.py`` compares each with course.models.laplace. They depend on the inputs
+only, so each is cached per input: a grading worker computes a recurring case once.
 
 Input design (drawn per student, plus fixed cases every student gets):
 
@@ -15,7 +16,7 @@ Input design (drawn per student, plus fixed cases every student gets):
 * ``inverse``: repeated poles in every hidden draw, a pole at 0, complex pairs.
 * ``residues``: double and triple poles, a pole at 0 among the candidates, leading coefficient != 1.
 * ``arm_step_transform``/``arm_step_response``: under-, critically (a^2 = 4 K exactly) and overdamped
-  arms with final value 1, and the notes' example.
+  arms with final value 1, every pole rational, and the notes' example.
 * ``initial_final_values``: final values that are not 1 (c z / (p q)), zero, none because of an
   oscillation (poles on the imaginary axis), a growing mode, and a double pole at s = 0.
 """
