@@ -166,9 +166,8 @@ def test_by_roots_public(student, rng):
 
 @check("critical_delay_by_roots", points=2, hidden=True)
 def test_by_roots_hidden(student, rng):
-    # one random loop, not two: each call costs the student's code about 60 root finds (grid, then brentq),
-    # a tenth of a submission's grading, and any one loop of this check alone catches every by-roots mutant
-    _check_by_roots(student, *_loop(rng))
+    for _ in range(2):
+        _check_by_roots(student, *_loop(rng))
     _check_by_roots(student, 2.0, 0.5)                       # the notes' example
 
 
