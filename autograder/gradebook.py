@@ -286,7 +286,7 @@ class GradebookWriter:
     """
 
     def __init__(self, db, lab, spec, *, course_id="", late=None, released=None):
-        from nbgrader.api import Gradebook, MissingEntry
+        from nbgrader.api import Gradebook
 
         # nbgrader runs the `alembic` script of its own environment when it creates a database
         bindir = str(Path(sys.executable).parent)
@@ -295,7 +295,6 @@ class GradebookWriter:
         _use_inprocess_alembic_head()
         self.lab = lab
         self.nb_name, self.cells, self.manual = spec[0], spec[1], (spec[2] if len(spec) > 2 else [])
-        self._missing = MissingEntry
         self.late = late if late is not None else late_plugin()
         self.released = released or {}
         with _quiet():

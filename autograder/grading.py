@@ -227,7 +227,8 @@ class Grader:
         ``following``, ``(student_id, notebook_bytes)`` of the submission this caller grades next
         (a pool worker knows it): once this notebook's cells have run, the next one's child is
         forked in a second slot and runs its cells while this one's checks run. The next call
-        with that submission takes it up; any other call discards it.
+        with that submission takes it up; any other call discards it. Only for a caller that
+        grades one submission at a time (the begun one is this Grader's, not a thread's).
         """
         student, self._pending = self._pending, None
         if student is not None and not (student.student_id == str(student_id)

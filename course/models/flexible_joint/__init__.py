@@ -54,7 +54,6 @@ __all__ = [
 ]
 
 
-
 #: The names of :mod:`~course.models.flexible_joint.symbolic`, imported at first use: sympy costs
 #: about a second to import, and the graders using this package do no algebra.
 _SYMBOLIC = ("_symbolic_closed_loop", "characteristic_polynomial_coefficients", "identification_jacobian_symbolic")
