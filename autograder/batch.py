@@ -340,7 +340,7 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
                                          if (course / "nbgrader_config.py").is_file() else None)
         db = course / "gradebook.db"
         gb_kwargs.update(course_id=str(config.CourseDirectory.get("course_id", "")) or "",
-                         late=gradebook.late_plugin(config))
+                         config=config)  # its late-submission plugin is made at the first late submission
     gb_thread = gradebook.GradebookThread(db, lab, spec, [results[sid] for sid, _ in subs
                                                           if sid in results and sid not in todo_ids], **gb_kwargs)
     gb_thread.start()

@@ -11,11 +11,6 @@ the course. A score above its cell's maximum is refused loudly, never stored.
 """
 from __future__ import annotations
 
-import contextlib
-import datetime as _dt
-import os
-import re
-import sys
 import threading
 from pathlib import Path
 
@@ -188,88 +183,18 @@ def late_plugin(config=None):
 
 
 def _parse_timestamp(text):
-    """nbgrader's own timestamp parser (``timestamp.txt``), or ``None``."""
-    if not text:
-        return None
-    from nbgrader.utils import parse_utc
+    """A submission's ``timestamp.txt`` as nbgrader reads it (naive UTC), or ``None``."""
+    from autograder import nbgrader_db
 
-    try:
-        return parse_utc(text)
-    except Exception:
-        return None
-
-
-_REVISION = re.compile(r"""^(down_revision|revision)\s*=\s*(?:'([0-9a-f]+)'|"([0-9a-f]+)"|None)\s*$""", re.M)
-
-
-def _head_of_migrations(folder):
-    """The one revision no migration script in ``folder`` revises, read off the scripts' text
-    (importing alembic to ask costs 0.2 s), or ``None`` when that is not a single plain chain."""
-    revisions, parents = set(), set()
-    try:
-        for name in os.listdir(folder):
-            if not name.endswith(".py"):
-                continue
-            with open(os.path.join(folder, name), encoding="utf-8") as fh:
-                found = dict((key, a or b or None) for key, a, b in _REVISION.findall(fh.read()))
-            if "revision" not in found or "down_revision" not in found:
-                return None  # a script this reading does not understand (a merge, a tuple): ask alembic
-            revisions.add(found["revision"])
-            if found["down_revision"]:
-                parents.add(found["down_revision"])
-    except OSError:
-        return None
-    heads = revisions - parents
-    return heads.pop() if len(heads) == 1 and parents <= revisions else None
-
-
-def _use_inprocess_alembic_head():
-    """Let nbgrader read its schema version in this process instead of running the ``alembic`` script.
-
-    nbgrader asks a subprocess (``alembic heads``) for the version it stamps into a new gradebook;
-    that costs a Python start-up. The same answer comes from alembic's API in milliseconds; if that
-    fails for any reason nbgrader's own function is used.
-    """
-    import nbgrader
-    import nbgrader.api as api
-
-    if getattr(api.get_alembic_version, "_inprocess", False):
-        return
-    original = api.get_alembic_version
-
-    def head():
-        scripts = os.path.join(os.path.dirname(nbgrader.__file__), "alembic")
-        found = _head_of_migrations(os.path.join(scripts, "versions"))
-        if found is not None:
-            return found
-        try:
-            from alembic.config import Config
-            from alembic.script import ScriptDirectory
-
-            cfg = Config()
-            cfg.set_main_option("script_location", scripts)
-            return ScriptDirectory.from_config(cfg).get_current_head()
-        except Exception:
-            return original()
-
-    head._inprocess = True
-    api.get_alembic_version = head
-
-
-@contextlib.contextmanager
-def _quiet():
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # nbgrader's SQLAlchemy use warns about its own sessions
-        yield
+    return nbgrader_db.parse_utc(text) if text else None
 
 
 class GradebookWriter:
-    """Writes results into an nbgrader gradebook through nbgrader's API, from one thread.
+    """Writes results into an nbgrader gradebook, as ``nbgrader autograde`` would, from one thread.
 
-    Opening a gradebook is slow (nbgrader checks the schema), so one writer stays open for a
-    whole run; :meth:`write` is idempotent.
+    The rows are nbgrader's; :mod:`autograder.nbgrader_db` writes them with sqlite3 (nbgrader's
+    API costs about 1.5 s of CPU a run). One writer stays open for a whole run; :meth:`write` is
+    idempotent.
 
     Parameters
     ----------
@@ -280,40 +205,49 @@ class GradebookWriter:
         :func:`lab_cells`.
     course_id : str, optional
     late : LateSubmissionPlugin, optional
-        Default: the course's configuration.
+        Default: the one ``config`` (or the course's configuration) makes, made at the first late submission.
     released : dict, optional
         ``{grade_id: source}`` of the released manual cells (an unchanged answer scores 0).
+    config : traitlets.config.Config, optional
+        The course's nbgrader configuration, for the late-submission plugin.
+
+    Raises
+    ------
+    autograder.nbgrader_db.SchemaError
+        The gradebook is not of the schema the installed nbgrader writes.
     """
 
-    def __init__(self, db, lab, spec, *, course_id="", late=None, released=None):
-        from nbgrader.api import Gradebook
+    def __init__(self, db, lab, spec, *, course_id="", late=None, released=None, config=None):
+        from autograder import nbgrader_db as ndb
 
-        # nbgrader runs the `alembic` script of its own environment when it creates a database
-        bindir = str(Path(sys.executable).parent)
-        if bindir not in os.environ.get("PATH", "").split(os.pathsep):
-            os.environ["PATH"] = bindir + os.pathsep + os.environ.get("PATH", "")
-        _use_inprocess_alembic_head()
         self.lab = lab
         self.nb_name, self.cells, self.manual = spec[0], spec[1], (spec[2] if len(spec) > 2 else [])
-        self.late = late if late is not None else late_plugin()
+        self._late, self._config = late, config
         self.released = released or {}
-        with _quiet():
-            self.gb = Gradebook(f"sqlite:///{Path(db).resolve()}", course_id)
-            self._assignment = self.gb.update_or_create_assignment(lab)
-            self._notebook_id = self.gb.update_or_create_notebook(self.nb_name, lab).id
-            # the rows of a submission are found by their cell's primary key, read here once: looking
-            # each one up by name is a joined query per cell and submission
+        self.conn = ndb.open_gradebook(db, course_id)
+        try:
+            self._assignment = ndb.assignment_id(self.conn, lab, course_id)
+            self._notebook_id = ndb.notebook_id(self.conn, self.nb_name, self._assignment)
+            # every cell's id, read here once: a submission's rows are found by it
             self._grade_cell, self._solution_cell = {}, {}
             for grade_id, points, _names in self.cells:
-                cell = self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
-                                                           cell_type="code")
-                self._grade_cell[grade_id] = cell.id
+                self._grade_cell[grade_id] = ndb.cell_id(self.conn, "GradeCell", grade_id, self._notebook_id,
+                                                         max_score=float(points), cell_type="code")
             for grade_id, points, cell_type in self.manual:
-                cell = self.gb.update_or_create_grade_cell(grade_id, self.nb_name, lab, max_score=float(points),
-                                                           cell_type=cell_type or "markdown")
-                self._grade_cell[grade_id] = cell.id
-                self._solution_cell[grade_id] = self.gb.update_or_create_solution_cell(grade_id, self.nb_name, lab).id
-            self.gb.db.commit()
+                self._grade_cell[grade_id] = ndb.cell_id(self.conn, "GradeCell", grade_id, self._notebook_id,
+                                                         max_score=float(points), cell_type=cell_type or "markdown")
+                self._solution_cell[grade_id] = ndb.cell_id(self.conn, "SolutionCell", grade_id, self._notebook_id)
+            self.conn.commit()
+        except BaseException:
+            self.conn.close()
+            raise
+
+    @property
+    def late(self):
+        """The late-submission plugin, made when first needed (importing nbgrader's costs 0.7 s)."""
+        if self._late is None:
+            self._late = late_plugin(self._config)
+        return self._late
 
     def write(self, results, fresh=True):
         """Record every result in ``results`` (a list of result records) and commit.
@@ -324,66 +258,53 @@ class GradebookWriter:
         Raises
         ------
         GradebookError
-            When a cell's score would exceed its maximum (nothing of that result is kept).
+            When a cell's score would exceed its maximum (nothing of the batch is kept).
         """
-        gb, lab = self.gb, self.lab
-        with _quiet():
+        try:
             for rec in results:
-                try:
-                    self._write_one(rec, fresh)
-                except Exception:
-                    gb.db.rollback()
-                    raise
-            gb.db.commit()
-
-    def _submission(self, sid, stamp):
-        """The student's submission of this lab and its notebook, created as ``Gradebook.add_submission``
-        would (every cell's rows) when missing; uncommitted: :meth:`write` commits once per batch
-        (nbgrader's own methods commit twice a result)."""
-        from nbgrader.api import Comment, Grade, Student, SubmittedAssignment, SubmittedNotebook
-
-        db, assignment = self.gb.db, self._assignment
-        student = db.get(Student, sid)
-        if student is None:
-            student = Student(id=sid)
-            db.add(student)
-        submission = (db.query(SubmittedAssignment).filter_by(assignment_id=assignment.id, student_id=sid)
-                      .one_or_none())
-        if submission is None:
-            submission = SubmittedAssignment(assignment=assignment, student=student,
-                                             **({"timestamp": stamp} if stamp else {}))
-            for notebook in assignment.notebooks:
-                nb = SubmittedNotebook(notebook=notebook, assignment=submission)
-                for cell in notebook.grade_cells:
-                    Grade(cell_id=cell.id, notebook=nb)
-                for cell in notebook.solution_cells:
-                    Comment(cell_id=cell.id, notebook=nb)
-                for cell in notebook.task_cells:
-                    Comment(cell_id=cell.id, notebook=nb)
-                    Grade(cell_id=cell.id, notebook=nb)
-            db.add(submission)
-        elif stamp:
-            submission.timestamp = stamp
-        # notebook_id is set at the flush; a row made just now knows its notebook object
-        nb = next(n for n in submission.notebooks if (n.notebook_id or n.notebook.id) == self._notebook_id)
-        return submission, nb
+                self._write_one(rec, fresh)
+        except BaseException:
+            self.conn.rollback()
+            raise
+        self.conn.commit()
 
     def _write_one(self, rec, fresh=True):
-        from nbgrader.api import Comment, Grade
+        from autograder import nbgrader_db as ndb
 
-        gb, lab = self.gb, self.lab
+        conn, lab = self.conn, self.lab
         sid = rec["student_id"]
-        submission, nb = self._submission(sid, _parse_timestamp(rec.get("timestamp")))
-        grades = {g.cell_id: g for g in nb.grades}
-        comments = {c.cell_id: c for c in nb.comments}
+        sub = ndb.submission(conn, self._assignment, sid, _parse_timestamp(rec.get("timestamp")))
+        nb = conn.execute("SELECT id FROM submitted_notebook WHERE assignment_id = ? AND notebook_id = ?",
+                          (sub, self._notebook_id)).fetchone()[0]
+        grades = {cell: (gid, manual) for gid, cell, manual in
+                  conn.execute("SELECT id, cell_id, manual_score FROM grade WHERE notebook_id = ?", (nb,))}
+        comments = dict((cell, cid) for cid, cell in
+                        conn.execute("SELECT id, cell_id FROM comment WHERE notebook_id = ?", (nb,)))
 
-        def row(rows, kind, cell_id):
-            if cell_id not in rows:
-                # a cell added to the lab after this submission was first recorded: nbgrader creates
+        def grade_row(cell):
+            if cell not in grades:
+                # a cell added to the lab after this submission was first recorded: nbgrader makes
                 # the rows only when a submission is added, so add the missing one now
-                rows[cell_id] = kind(cell_id=cell_id, notebook=nb)
-                gb.db.add(rows[cell_id])
-            return rows[cell_id]
+                grades[cell] = (ndb.new_id(), None)
+                conn.execute("INSERT INTO grade (id, notebook_id, cell_id, auto_score, manual_score, extra_credit, "
+                             "needs_manual_grade) VALUES (?, ?, ?, NULL, NULL, NULL, 1)", (grades[cell][0], nb, cell))
+            return grades[cell]
+
+        def comment_row(cell):
+            if cell not in comments:
+                comments[cell] = ndb.new_id()
+                conn.execute("INSERT INTO comment (id, notebook_id, cell_id, auto_comment, manual_comment) "
+                             "VALUES (?, ?, ?, NULL, NULL)", (comments[cell], nb, cell))
+            return comments[cell]
+
+        def set_grade(cell, auto_score, flag):
+            """``flag``: the new ``needs_manual_grade``, or ``None`` to keep it."""
+            gid = grade_row(cell)[0]
+            if flag is None:
+                conn.execute("UPDATE grade SET auto_score = ? WHERE id = ?", (auto_score, gid))
+            else:
+                conn.execute("UPDATE grade SET auto_score = ?, needs_manual_grade = ? WHERE id = ?",
+                             (auto_score, int(flag), gid))
 
         scores = cell_scores(rec, self.cells)
         for grade_id, points, _names in self.cells:
@@ -391,36 +312,35 @@ class GradebookWriter:
             if score > float(points) + 1e-9:
                 raise GradebookError(f"{lab} {sid}: cell {grade_id} would score {score:g} of {float(points):g} "
                                      "points (the checks and the notebook's points disagree: run course check)")
-            grade = row(grades, Grade, self._grade_cell[grade_id])
-            grade.auto_score = score
+            cell = self._grade_cell[grade_id]
+            manual = grade_row(cell)[1]
             # like nbgrader: an instructor's manual override stays and is marked for review
-            if fresh or grade.manual_score is None:
-                grade.needs_manual_grade = grade.manual_score is not None
+            set_grade(cell, score, (manual is not None) if (fresh or manual is None) else None)
         answers = rec.get("answers") or {}
         for grade_id, _points, _cell_type in self.manual:
-            grade = row(grades, Grade, self._grade_cell[grade_id])
-            comment = row(comments, Comment, self._solution_cell[grade_id])
+            cell = self._grade_cell[grade_id]
+            comment = comment_row(self._solution_cell[grade_id])
             text = answers.get(grade_id)
             if text is None or text.strip() in ("", TEXT_STUB, self.released.get(grade_id, TEXT_STUB).strip()):
-                grade.auto_score, grade.needs_manual_grade = 0.0, False
-                comment.auto_comment = "No response."
+                set_grade(cell, 0.0, False)
+                conn.execute("UPDATE comment SET auto_comment = 'No response.' WHERE id = ?", (comment,))
             else:
                 # a person grades it; a score given before is kept, and reviewed when the answer was resubmitted
-                grade.auto_score = None
-                if fresh or grade.manual_score is None:
-                    grade.needs_manual_grade = True
-                comment.auto_comment = None
-        nb.late_submission_penalty = None
-        if submission.total_seconds_late > 0:
-            gb.db.flush()
-            gb.db.expire(nb, ["score"])  # nbgrader's sum over the grades just set
-            penalty = self.late.late_submission_penalty(sid, nb.score, submission.total_seconds_late)
+                manual = grade_row(cell)[1]
+                set_grade(cell, None, True if (fresh or manual is None) else None)
+                conn.execute("UPDATE comment SET auto_comment = NULL WHERE id = ?", (comment,))
+        penalty = None
+        late = ndb.seconds_late(conn, sub)
+        if late > 0:
+            score = ndb.notebook_score(conn, nb)  # nbgrader's sum over the grades just set
+            penalty = self.late.late_submission_penalty(sid, score, late)
             if penalty is not None:
-                nb.late_submission_penalty = max(0.0, min(float(penalty), float(nb.score)))
+                penalty = max(0.0, min(float(penalty), float(score)))
+        conn.execute("UPDATE submitted_notebook SET late_submission_penalty = ? WHERE id = ?", (penalty, nb))
 
     def close(self):
         """Close the gradebook."""
-        self.gb.close()
+        self.conn.close()
 
 
 def sync_gradebook(db, lab, results, spec, only=None, **kwargs):

@@ -2,8 +2,8 @@
 
 The layout is Canvas's gradebook import format: the columns ``Student, ID, SIS User ID, SIS Login ID,
 Section``, then one column per assignment, and a second row ``Points Possible`` with each maximum.
-The scores are nbgrader's (manual scores and late penalties included), so the sheet agrees with
-``nbgrader export``. Student ids go into ``SIS Login ID``; Canvas matches rows on it.
+The scores are nbgrader's (manual scores included, late penalties taken off), as ``nbgrader export``
+gives them. Student ids go into ``SIS Login ID``; Canvas matches rows on it.
 """
 from __future__ import annotations
 
@@ -17,7 +17,10 @@ CANVAS_COLUMNS = ["Student", "ID", "SIS User ID", "SIS Login ID", "Section"]
 
 
 def lms_rows(db):
-    """Read the gradebook: ``(labs, maxima, rows)`` with one row ``{student, scores: {lab: score}}`` per student.
+    """Read the gradebook: ``(labs, maxima, rows)`` with one row ``{student, name, scores: {lab: score}}`` per student.
+
+    A lab's score is the one ``nbgrader export`` gives: the submission's score less its late
+    penalty, never below 0; ``None`` when the student has no submission of it.
 
     Parameters
     ----------
@@ -28,27 +31,26 @@ def lms_rows(db):
     -------
     (list of str, dict, list of dict)
     """
-    import warnings
-
-    from nbgrader.api import Gradebook, MissingEntry
+    from autograder import nbgrader_db
 
     from course.layout import natural_key
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        with Gradebook(f"sqlite:///{Path(db).resolve()}") as gb:
-            labs = sorted((a.name for a in gb.assignments), key=natural_key)
-            maxima = {a.name: float(a.max_score) for a in gb.assignments}
-            rows = []
-            for student in sorted(gb.students, key=lambda s: s.id):
-                scores = {}
-                for lab in labs:
-                    try:
-                        scores[lab] = float(gb.find_submission(lab, student.id).score)
-                    except MissingEntry:
-                        scores[lab] = None
-                name = " ".join(x for x in (student.first_name, student.last_name) if x) or student.id
-                rows.append({"student": student.id, "name": name, "scores": scores})
+    conn = nbgrader_db.open_gradebook(db)
+    try:
+        maxima = nbgrader_db.assignment_max_scores(conn)
+        submitted = nbgrader_db.submission_scores(conn)
+        students = conn.execute("SELECT id, first_name, last_name FROM student ORDER BY id").fetchall()
+    finally:
+        conn.close()
+    labs = sorted(maxima, key=natural_key)
+    rows = []
+    for sid, first, last in students:
+        scores = {}
+        for lab in labs:
+            raw, penalty = submitted.get((lab, sid), (None, 0.0))
+            scores[lab] = None if raw is None else max(0.0, raw - penalty)
+        name = " ".join(x for x in (first, last) if x) or sid
+        rows.append({"student": sid, "name": name, "scores": scores})
     return labs, maxima, rows
 
 

@@ -1,14 +1,15 @@
 """``autograder.gradebook.GradebookWriter``: the rows nbgrader's own queries read back."""
+import nbgrader.api
 from nbgrader.api import Gradebook
 from traitlets.config import Config
 
-from autograder import gradebook
+from autograder import gradebook, nbgrader_db
 
 NB = "lab.ipynb"
 
-# the tests open gradebooks with nbgrader's own class too: its schema version comes from this
-# process, as in course grade (nbgrader's way runs an `alembic` script, not on PATH under pytest)
-gradebook._use_inprocess_alembic_head()
+# the tests open gradebooks with nbgrader's own class too: its schema version is read in this
+# process (nbgrader's way runs an `alembic` script, not on PATH under pytest)
+nbgrader.api.get_alembic_version = nbgrader_db.installed_revision
 
 
 def _result(sid, points, answers=None, timestamp=None):
@@ -94,7 +95,7 @@ def test_a_new_submission_gets_the_rows_nbgrader_gives_one(tmp_path):
         assert gb.find_submission("lab", "ours").score == 2.0
 
 
-def test_the_schema_version_read_off_nbgrader_s_migrations_is_alembic_s_head(tmp_path):
+def test_the_schema_version_read_off_nbgrader_s_migrations_is_alembic_s_head_and_the_kit_s(tmp_path):
     import os
 
     import nbgrader
@@ -104,13 +105,14 @@ def test_the_schema_version_read_off_nbgrader_s_migrations_is_alembic_s_head(tmp
     scripts = os.path.join(os.path.dirname(nbgrader.__file__), "alembic")
     cfg = Config()
     cfg.set_main_option("script_location", scripts)
-    assert gradebook._head_of_migrations(os.path.join(scripts, "versions")) == \
-        ScriptDirectory.from_config(cfg).get_current_head()
+    assert nbgrader_db._head_of_migrations(os.path.join(scripts, "versions")) == \
+        ScriptDirectory.from_config(cfg).get_current_head() == nbgrader_db.installed_revision() \
+        == nbgrader_db.SCHEMA_REVISION
     # what this reading does not understand goes to alembic: two heads, an annotated script
     (tmp_path / "a.py").write_text("revision = 'aa'\ndown_revision = None\n")
     (tmp_path / "b.py").write_text("revision = 'bb'\ndown_revision = 'aa'\n")
-    assert gradebook._head_of_migrations(tmp_path) == "bb"
+    assert nbgrader_db._head_of_migrations(tmp_path) == "bb"
     (tmp_path / "c.py").write_text("revision = 'cc'\ndown_revision = 'aa'\n")
-    assert gradebook._head_of_migrations(tmp_path) is None
+    assert nbgrader_db._head_of_migrations(tmp_path) is None
     (tmp_path / "c.py").write_text("revision: str = 'cc'\ndown_revision: str = 'bb'\n")
-    assert gradebook._head_of_migrations(tmp_path) is None
+    assert nbgrader_db._head_of_migrations(tmp_path) is None

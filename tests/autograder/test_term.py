@@ -228,6 +228,10 @@ def test_a_term_with_nbgrader(tmp_path, capsys):
     assert float(rows["carol"]["score"]) == auto_max
     assert float(rows["bob"]["raw_score"]) == bob_score and float(rows["bob"]["late_submission_penalty"]) == bob_score
     assert float(rows["bob"]["score"]) == 0
+    # course grade's LMS sheet (written before the manual grading above) gives nbgrader's scores too
+    lines = (term.course / "grades-lms.csv").read_text().splitlines()
+    sheet = {r["SIS Login ID"]: r for r in csv.DictReader(lines[:1] + lines[2:])}
+    assert float(sheet["bob"][LAB]) == 0 and float(sheet["carol"][LAB]) == auto_max
     stamps = {s: dt.datetime.fromisoformat(rows[s]["timestamp"]).replace(tzinfo=dt.timezone.utc) for s in rows}
     assert stamps["alice"] < stamps["carol"] < due < stamps["bob"]
 
