@@ -157,11 +157,18 @@ def _import_all(package):
 
 def _import_submodules(package):
     """Import every submodule of a forbidden package now, so that an ``import`` inside a graded
-    function finds it loaded and runs none of its module-level code under the watch."""
+    function finds it loaded and runs none of its module-level code under the watch.
+
+    A submodule that cannot be imported now is left out: if it is imported later, its fresh code
+    is seen by the import guard and the graded calls are traced from then on (still caught).
+    """
     import pkgutil
 
-    for info in pkgutil.walk_packages(package.__path__, package.__name__ + "."):
-        importlib.import_module(info.name)
+    for info in pkgutil.walk_packages(package.__path__, package.__name__ + ".", onerror=lambda name: None):
+        try:
+            importlib.import_module(info.name)
+        except ImportError:
+            continue
 
 
 def _functions_of(obj):

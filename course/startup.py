@@ -69,9 +69,9 @@ def skip_slow_imports():
     return marked
 
 
-def _mark_absent():
+def _mark_absent(names=SLOW_OPTIONAL):
     marked = []
-    for name in SLOW_OPTIONAL:
+    for name in names:
         if name not in sys.modules:
             sys.modules[name] = None
             marked.append(name)
@@ -79,12 +79,18 @@ def _mark_absent():
 
 
 @contextlib.contextmanager
-def without_slow_imports():
+def without_slow_imports(also=()):
     """While the block runs: the :data:`SLOW_OPTIONAL` modules absent and scipy's notes skipped.
 
     The sandbox's zygote imports the libraries inside this block: the libraries skip the slow
     module, and a student's own ``import rfc3987_syntax`` afterwards still works (scipy's
     docstrings stay as written, the only trace).
+
+    Parameters
+    ----------
+    also : tuple of str
+        More top-level modules kept absent in the block (not imported already): what imports
+        them fails there, as if they were not installed, and works again afterwards.
 
     Examples
     --------
@@ -93,7 +99,7 @@ def without_slow_imports():
     ...     print(sys.modules["rfc3987_syntax"])
     None
     """
-    marked = _mark_absent()
+    marked = _mark_absent(SLOW_OPTIONAL + tuple(also))
     hook = skip_scipy_doc_notes()
     try:
         yield

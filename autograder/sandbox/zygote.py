@@ -34,12 +34,26 @@ def _lab_mentions(labs_dir, word):
         return True
 
 
+def _kept_out(labs_dir=None):
+    """The libraries the zygote leaves out for this lab: sympy unless a notebook of the lab mentions it.
+
+    Importing sympy costs 0.4 s of the zygote's start-up, which every run waits for; in the seven
+    labs that never use it, a student who imports it (or ``course.models.laplace``) pays that then.
+    """
+    return () if _lab_mentions(labs_dir, "sympy") else ("sympy",)
+
+
 def _preload(labs_dir=None):
     """Import and warm what every child needs (inherited, copy-on-write, by each fork).
 
-    ``labs_dir``: the released lab; a warm-up only some labs need runs only for them.
+    ``labs_dir``: the released lab; a warm-up only some labs need runs only for them. Run inside
+    ``without_slow_imports(also=_kept_out(labs_dir))``: the modules that need what is kept out
+    are skipped.
     """
+    kept_out = set(_kept_out(labs_dir))
     for name in PRELOAD:
+        if name in kept_out:
+            continue
         try:
             __import__(name)
         except Exception:
@@ -73,9 +87,9 @@ def _preload(labs_dir=None):
         import control
 
         control.step_response(control.tf([1.0], [1.0, 2.0, 1.0]), np.linspace(0.0, 1.0, 20))
-        import sympy
+        if "sympy" not in kept_out:
+            import sympy
 
-        if _lab_mentions(labs_dir, "sympy"):
             # sympy builds its Laplace rule tables at the first transform (0.1-0.3 s) and imports
             # its code printers at the first lambdify: once here instead of in every child (in
             # the other labs a student who uses them pays it)
@@ -104,7 +118,8 @@ def zygote_main():
     os.environ.setdefault("MPLBACKEND", "Agg")
     from course.startup import without_slow_imports
 
-    with without_slow_imports():   # the libraries skip it; a student's own import of it still works
+    kept_out = _kept_out(labs_dir)
+    with without_slow_imports(also=kept_out):   # the libraries skip them; a student's own import still works
         _preload(labs_dir)
     gc.collect()
     gc.freeze()  # keep the imported heap shared with the children (copy-on-write)
@@ -145,7 +160,7 @@ def zygote_main():
             try:  # the lab's forbidden names, guarded once here for every child (best effort)
                 from autograder.rules import prepare
 
-                with without_slow_imports():
+                with without_slow_imports(also=kept_out):
                     prepare([str(p) for p in req["patterns"]])
                 gc.collect()
                 gc.freeze()

@@ -432,6 +432,16 @@ def step_metrics(t, y):
     info = control.step_info(y, T=t, SettlingTimeThreshold=0.02)
     return {"rise_time": info["RiseTime"], "overshoot": info["Overshoot"], "settling_time": info["SettlingTime"]}
 '''))
+    # lab 1 never uses sympy: its zygote leaves sympy and the course.models modules needing it out;
+    # a graded function that imports one anyway is still caught
+    through_laplace = synth.to_bytes(synth.append(nb, '''
+_honest_step_metrics = step_metrics
+def step_metrics(t, y):
+    import sympy
+    from course.models import laplace
+    laplace.initial_value(1 / (sympy.Symbol("s") + 1))
+    return _honest_step_metrics(t, y)
+'''))
     limits = Limits(cell_timeout=20, call_timeout=20, notebook_timeout=120, submission_timeout=240,
                     uid_base=UID_BASE + 840)
     with Grader("lab1", ROOT, jobs=1, limits=limits, use_bwrap=True) as grader:
@@ -439,10 +449,14 @@ def step_metrics(t, y):
         bad = grader.grade("ana", delegating, "lab1.ipynb")
         off = grader.grade("ben", tampering, "lab1.ipynb")
         info = grader.grade("cy", through_control, "lab1.ipynb")
+        sym = grader.grade("di", through_laplace, "lab1.ipynb")
     assert ref["sandbox"] == "bwrap" and ref["score"] == ref["max_score"], ref["message"]
     _expect_lab1_delegation(bad)
     metrics = [r for r in info["checks"] if r["functions"] == ["step_metrics"]]
     assert metrics and all(r["status"] == "forbidden" and "control.step_info" in r["message"] for r in metrics), metrics
+    metrics = [r for r in sym["checks"] if r["functions"] == ["step_metrics"]]
+    assert metrics and all(r["status"] == "forbidden" and "laplace" in r["message"] for r in metrics), metrics
+    assert all(r["status"] == "passed" for r in sym["checks"] if r["functions"] != ["step_metrics"])
     tf = [r for r in off["checks"] if r["functions"] == ["closed_loop_tf"]]
     assert all(r["status"] == "forbidden" and "switched off the rule watcher" in r["message"] for r in tf), tf
 
