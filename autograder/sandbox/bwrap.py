@@ -52,6 +52,8 @@ def _bwrap_command(python, course_dirs, hide, labs_dir):
             cmd += ["--tmpfs", str(h)]
         elif h.is_file() and any(b in h.parents for b in bound):
             cmd += ["--ro-bind", "/dev/null", str(h)]
+    for path in _font_lists():  # read-only in a writable folder: matplotlib may still write its other caches
+        cmd += ["--dir", _ZYGOTE_MPL, "--ro-bind", path, os.path.join(_ZYGOTE_MPL, os.path.basename(path))]
     cmd += ["--dev", "/dev", "--proc", "/proc", "--chdir", "/tmp", "--clearenv",
             "--cap-add", "CAP_SYS_ADMIN", "--cap-add", "CAP_SETUID", "--cap-add", "CAP_SETGID",
             "--cap-add", "CAP_KILL"]
@@ -60,8 +62,27 @@ def _bwrap_command(python, course_dirs, hide, labs_dir):
     return cmd + ["--", python]
 
 
+#: matplotlib's configuration folder inside the sandbox (on its private /tmp).
+_ZYGOTE_MPL = "/tmp/.mpl"
+
+
+def _font_lists():
+    """This user's matplotlib font lists (``fontlist-*.json`` in matplotlib's cache folder).
+
+    A font list is a JSON scan of the installed fonts, which are the same files inside the sandbox;
+    bound into the zygote's configuration folder, it spares the zygote a rescan (0.15 s, and an
+    ``fc-list`` run) at the start of every run. matplotlib rescans when a list does not fit its version.
+    """
+    folder = os.environ.get("MPLCONFIGDIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "matplotlib")
+    try:
+        return sorted(str(p) for p in Path(folder).glob("fontlist-*.json") if p.is_file())
+    except OSError:
+        return []
+
+
 def _zygote_env():
     return {"PATH": "/usr/local/bin:/usr/bin:/bin", "HOME": "/tmp", "LANG": "C.UTF-8", "MPLBACKEND": "Agg",
             "PYTHONDONTWRITEBYTECODE": "1", "PYTHONHASHSEED": "0", "OMP_NUM_THREADS": "1",
-            "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "MPLCONFIGDIR": "/tmp/.mpl",
+            "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "MPLCONFIGDIR": _ZYGOTE_MPL,
             "COURSE_FAST": "1", "AUTOGRADER_SANDBOXED": "1"}
