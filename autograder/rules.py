@@ -159,16 +159,23 @@ def _import_submodules(package):
     """Import every submodule of a forbidden package now, so that an ``import`` inside a graded
     function finds it loaded and runs none of its module-level code under the watch.
 
-    A submodule that cannot be imported now is left out: if it is imported later, its fresh code
-    is seen by the import guard and the graded calls are traced from then on (still caught).
+    A submodule that cannot be imported now (the zygote keeps sympy out of most labs) is left
+    out, here and in the processes forked from this one, which would otherwise import it at
+    their first watcher: if it is imported later, its fresh code is seen by the import guard and
+    the graded calls are traced from then on (still caught).
     """
     import pkgutil
 
     for info in pkgutil.walk_packages(package.__path__, package.__name__ + ".", onerror=lambda name: None):
+        if info.name in _LEFT_OUT:
+            continue
         try:
             importlib.import_module(info.name)
         except ImportError:
-            continue
+            _LEFT_OUT.add(info.name)
+
+
+_LEFT_OUT = set()  # submodules of forbidden packages that could not be imported when resolved
 
 
 def _functions_of(obj):

@@ -9,6 +9,7 @@ sandbox (bubblewrap).
 """
 import contextlib
 import io
+import json
 import os
 import textwrap
 
@@ -586,3 +587,34 @@ def test_the_guards_alone_catch_the_routes_and_a_fresh_copy_switches_the_tracer_
     out = subprocess.run([sys.executable, "-c", GUARDED_RUN], capture_output=True, text=True, timeout=300,
                          cwd=ROOT, env=dict(os.environ, MPLBACKEND="Agg"))
     assert out.returncode == 0 and out.stdout.strip().endswith("OK"), out.stderr[-3000:]
+
+
+def test_a_submodule_left_out_when_its_package_was_resolved_stays_out_in_forked_children(tmp_path):
+    """The zygote resolves course.models with sympy kept out: the modules needing it are left out,
+    and a child's own watcher must not import them (and sympy) at its start either."""
+    import subprocess
+    import sys
+
+    pkg = tmp_path / "pkg"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "plain.py").write_text("def f():\n    return 1\n")
+    (pkg / "heavy.py").write_text("import heavy_dep\n")
+    (tmp_path / "heavy_dep.py").write_text("")
+    code = (
+        "import os, sys, json\n"
+        f"sys.path[:0] = [{str(tmp_path)!r}, {str(ROOT)!r}]\n"
+        "from course.startup import without_slow_imports\n"
+        "from autograder import rules\n"
+        "import pkg\n"
+        "with without_slow_imports(also=('heavy_dep',)):\n"
+        "    rules._import_submodules(pkg)\n"
+        "first = sorted(m for m in sys.modules if m.startswith(('pkg.', 'heavy')))\n"
+        "pid = os.fork()\n"
+        "if pid == 0:\n"
+        "    rules._import_submodules(pkg)  # heavy_dep is importable now: a child's watcher\n"
+        "    print(json.dumps([first, sorted(m for m in sys.modules if m.startswith(('pkg.', 'heavy')))]))\n"
+        "    sys.stdout.flush(); os._exit(0)\n"
+        "os.waitpid(pid, 0)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert json.loads(out.stdout) == [["pkg.plain"], ["pkg.plain"]], out.stderr
