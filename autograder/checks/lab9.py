@@ -49,8 +49,13 @@ FORBIDDEN_CALLS = {
 #: verdicts of the two simulator checks but one, a mutant right at its settling limit, now caught.
 TS = 0.01
 DT = TS
-#: Length of each phase of the simulated run (s): the step, then the disturbance.
+#: Length of the step phase of the simulated run (s); the disturbance comes on at its end.
 PHASE = 2.0
+#: Length of the disturbance phase (s). 1.5 s, not 2: over 486 tasks (243 ids, both simulator checks) the
+#: reference's error 1.5 s after the disturbance is at most 0.33 mrad (median 0.01), well inside SS_TOL, so
+#: every limit is what it was with 2 s, and the 7 PID mutants, 2 alternatives and the reference kept every
+#: one of their 4,860 verdicts (at 1.25 s the reference itself was up to 2 mrad away: too short).
+DISTURBED = 1.5
 #: Steady-state error allowed at the end of each phase (rad).
 SS_TOL = 2e-3
 
@@ -166,7 +171,7 @@ def simulate(task, step):
     arm, p = task["arm"], task["params"]
     scene = PendulumArmScene(arm["J"], arm["B"], arm["mgl"], max_torque=p["u_max"])
     ctrl = PIDController(p, task["r"], TS, step=step)
-    rec = run(scene, ctrl, 2 * PHASE, dt=DT, control_period=int(round(TS / DT)),
+    rec = run(scene, ctrl, PHASE + DISTURBED, dt=DT, control_period=int(round(TS / DT)),
               events=step_at(PHASE, DT, "disturbance", disturbance=task["tau_d"]))
     u = np.array([row[3] for row in ctrl.log])
     return rec.time, rec.actual[:, 0], u
@@ -189,13 +194,13 @@ def limits(task):
 
 def _task_key(task):
     arm, p = task["arm"], task["params"]
-    return (tuple(sorted(arm.items())), task["r"], task["tau_d"], tuple(sorted(p.items())), DT, PHASE)
+    return (tuple(sorted(arm.items())), task["r"], task["tau_d"], tuple(sorted(p.items())), DT, PHASE, DISTURBED)
 
 
 @functools.lru_cache(maxsize=64)
 def _limits(key):
     """Limits of one task, cached: they depend on the task only (the same student graded again, course check)."""
-    arm, r, tau_d, params, _, _ = key
+    arm, r, tau_d, params = key[:4]
     task = {"arm": dict(arm), "r": r, "tau_d": tau_d, "params": dict(params)}
     t, theta, _ = simulate(task, ref.pid_step)
     fig = response_figures(task, t, theta)
@@ -208,20 +213,27 @@ def _limits(key):
 def _check_simulated(student, rng, hidden):
     task = arm_and_task(rng, negative=hidden)
     lim = limits(task)
-    t, theta, u = simulate(task, _student_step(student))
     p = task["params"]
     what = (f"your pid_step in the simulator (arm {task['arm']}, step 0 -> {task['r']} rad with |u| <= "
             f"{p['u_max']} N m, then a disturbance of {task['tau_d']} N m at t = {PHASE:g} s; gains {p})")
+    student_step = _student_step(student)
+
+    def step(params, state, r, y):
+        # a torque beyond the limit fails the check whatever follows: the run stops at the first one
+        u, state = student_step(params, state, r, y)
+        expect_true(abs(u) <= p["u_max"] * (1 + 1e-9),
+                    f"the torque reached {u:.4g} N m, beyond the limit u_max: return the limited u",
+                    what=what, function="pid_step")
+        return u, state
+
+    t, theta, _ = simulate(task, step)
     if not np.all(np.isfinite(theta)):
         fail("the simulation blew up: look for a sign error", what=what, function="pid_step")
-    expect_true(np.max(np.abs(u)) <= p["u_max"] * (1 + 1e-9),
-                f"the torque reached {np.max(np.abs(u)):.4g} N m, beyond the limit u_max: return the limited u",
-                what=what, function="pid_step")
     fig = response_figures(task, t, theta)
     expect_true(abs(fig["error_before"]) <= lim["error"] and abs(fig["error_after"]) <= lim["error"],
                 f"the error was {fig['error_before']:.3g} rad at t = {PHASE:g} s and {fig['error_after']:.3g} rad at "
-                f"t = {2 * PHASE:g} s (allowed here: {lim['error']:.3g} rad); integral action removes the error the "
-                "load and the disturbance leave", what=what, function="pid_step")
+                f"t = {PHASE + DISTURBED:g} s (allowed here: {lim['error']:.3g} rad); integral action removes the "
+                "error the load and the disturbance leave", what=what, function="pid_step")
     expect_true(fig["overshoot"] <= lim["overshoot"],
                 f"the step overshot by {fig['overshoot']:.2f} % (allowed here: {lim['overshoot']:.2f} %); a large "
                 "overshoot after a saturated rise is integrator windup: check the back-calculation term",

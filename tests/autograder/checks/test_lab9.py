@@ -91,3 +91,18 @@ def test_sequence_check_names_the_first_wrong_sample():
     with pytest.raises(CheckFailed):
         lab9._check_sequence(_Student(kick), dict(lab9.arm_and_task(np.random.default_rng(1))["params"]), 1.0,
                              [0.0, 0.1], "by hand")
+
+
+def test_simulated_check_stops_at_the_first_torque_beyond_the_limit():
+    calls = []
+
+    def unlimited(params, state, r, y):                # the unlimited v: |u| > u_max from the first call
+        calls.append(y)
+        _, s = ref.pid_step(params, state, r, y)
+        return ref.pid_step(dict(params, u_max=math.inf), state, r, y)[0], s
+
+    for hidden in (False, True):
+        calls.clear()
+        result = _sim_check(unlimited, hidden=hidden)
+        assert not result.passed and "beyond the limit" in result.message
+        assert len(calls) == 1
