@@ -8,11 +8,11 @@ Input design (every check draws its values from its own per-student stream, ``rn
   ``-w, -1.25 w, -1.5 w`` and a filter pole ``-6 w``, ``w`` from 6 to 9 rad/s), so ``Kp``, ``Ki``,
   ``Kd`` and ``Tf`` all differ from 1 and from each other.
 * Fixed edge cases every student gets (values still drawn): a torque limit that binds hard (``u_max`` is
-  1.3 to 1.6 times the holding torque, while ``Kp r`` is several times ``u_max``, so the output stays
-  saturated for a good part of the step); a disturbance torque of 25 to 50 % of ``mgl`` opposing the
-  motor; an unfiltered derivative (``Tf = 0``); in the hidden checks no limit at all (``u_max = inf``),
-  a negative reference, and for the poles an arm held above the horizontal (``r > pi/2``: negative
-  stiffness) and one hanging at ``r = 0``.
+  1.3 to 1.6 times the holding torque, while ``Kp r`` is more than 1.5 times ``u_max``: a draw whose gains
+  miss that is drawn again, so the output saturates at the start of every step); a disturbance torque of
+  25 to 50 % of ``mgl`` opposing the motor; an unfiltered derivative (``Tf = 0``); in the hidden checks no
+  limit at all (``u_max = inf``), a negative reference, and for the poles an arm held above the
+  horizontal (``r > pi/2``: negative stiffness) and one hanging at ``r = 0``.
 * The discrete PID is compared sample by sample with the reference on a scripted measurement (so every
   term of the update is tested), then run in the simulator: overshoot, 2 % settling time and
   steady-state error (before and after the disturbance) are measured on the simulated response and
@@ -51,10 +51,10 @@ TS = 0.01
 DT = TS
 #: Length of the step phase of the simulated run (s); the disturbance comes on at its end.
 PHASE = 2.0
-#: Length of the disturbance phase (s). 1.5 s, not 2: over 486 tasks (243 ids, both simulator checks) the
-#: reference's error 1.5 s after the disturbance is at most 0.33 mrad (median 0.01), well inside SS_TOL, so
+#: Length of the disturbance phase (s). 1.5 s, not 2: over 886 tasks (443 ids, both simulator checks) the
+#: reference's error 1.5 s after the disturbance is at most 0.24 mrad (median 0.01), well inside SS_TOL, so
 #: every limit is what it was with 2 s, and the 7 PID mutants, 2 alternatives and the reference kept every
-#: one of their 4,860 verdicts (at 1.25 s the reference itself was up to 2 mrad away: too short).
+#: one of their 8,860 verdicts (at 1.25 s the reference itself was up to 1.6 mrad away: too short).
 DISTURBED = 1.5
 #: Steady-state error allowed at the end of each phase (rad).
 SS_TOL = 2e-3
@@ -65,7 +65,19 @@ SS_TOL = 2e-3
 # ---------------------------------------------------------------------------------------------
 
 def arm_and_task(rng, negative=False):
-    """A seeded arm, reference, torque limit, disturbance and PID parameters (see the input design)."""
+    """A seeded arm, reference, torque limit, disturbance and PID parameters (see the input design).
+
+    About one draw in twenty gives gains so low that ``Kp r`` hardly reaches ``u_max`` (the output would not
+    saturate and the anti-windup would go untested); such a draw is replaced by the next one from ``rng``.
+    """
+    for _ in range(200):
+        task = _draw_task(rng, negative)
+        if abs(task["params"]["Kp"] * task["r"]) > 1.5 * task["params"]["u_max"]:
+            return task
+    raise RuntimeError("lab9: 200 draws without a binding torque limit; the input design is broken")
+
+
+def _draw_task(rng, negative):
     J = round(float(10 ** rng.uniform(math.log10(0.02), math.log10(0.2))), 4)
     B = round(J * float(rng.uniform(0.5, 3.0)), 4)
     mgl = round(float(rng.uniform(0.3, 1.5)), 3)

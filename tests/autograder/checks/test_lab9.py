@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from autograder.checks import lab9
-from autograder.framework import CheckFailed, checks_of, run_check
+from autograder.framework import CheckFailed, check_rng, checks_of, run_check
 from course.models import pid as ref
 from course.seeding import student_rng
 
@@ -91,6 +91,20 @@ def test_sequence_check_names_the_first_wrong_sample():
     with pytest.raises(CheckFailed):
         lab9._check_sequence(_Student(kick), dict(lab9.arm_and_task(np.random.default_rng(1))["params"]), 1.0,
                              [0.0, 0.1], "by hand")
+
+
+@pytest.mark.parametrize("student_id", ["course-check", "wkmqmklst", "24uvfq02m"])
+def test_simulated_tasks_saturate_for_ids_whose_first_draw_did_not(student_id):
+    # these ids' first draws had Kp r below 1.5 u_max (the output hardly saturated and the anti-windup went
+    # untested in one of the simulator checks); arm_and_task draws again
+    redrawn = 0
+    for name, negative in (("test_pid_in_simulator_public", False), ("test_pid_in_simulator_hidden", True)):
+        first = lab9._draw_task(check_rng("lab9", student_id, name), negative)
+        task = lab9.arm_and_task(check_rng("lab9", student_id, name), negative=negative)
+        p = task["params"]
+        assert abs(p["Kp"] * task["r"]) > 1.5 * p["u_max"] and (task["r"] < 0) == negative
+        redrawn += first != task
+    assert redrawn >= 1
 
 
 def test_simulated_check_stops_at_the_first_torque_beyond_the_limit():
