@@ -120,3 +120,14 @@ def test_simulated_check_stops_at_the_first_torque_beyond_the_limit():
         result = _sim_check(unlimited, hidden=hidden)
         assert not result.passed and "beyond the limit" in result.message
         assert len(calls) == 1
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_disturbance_phase_is_long_enough_for_the_reference(seed):
+    # the phase is short (1.5 s) but not too short: the reference settles well inside SS_TOL, so the error
+    # limit is SS_TOL itself, not widened to twice the reference's own error
+    for name, negative in (("test_pid_in_simulator_public", False), ("test_pid_in_simulator_hidden", True)):
+        task = lab9.arm_and_task(check_rng("lab9", f"id{seed}", name), negative=negative)
+        t, theta, _ = lab9.simulate(task, ref.pid_step)
+        assert t[-1] == pytest.approx(lab9.PHASE + lab9.DISTURBED - lab9.DT)
+        assert abs(task["r"] - theta[-1]) < 0.25 * lab9.SS_TOL
