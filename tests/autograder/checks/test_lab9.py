@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from autograder.checks import lab9
-from autograder.framework import CheckFailed, checks_of, run_check
+from autograder.framework import CheckFailed, check_rng, checks_of, run_check
 from course.models import pid as ref
 from course.seeding import student_rng
 
@@ -91,3 +91,43 @@ def test_sequence_check_names_the_first_wrong_sample():
     with pytest.raises(CheckFailed):
         lab9._check_sequence(_Student(kick), dict(lab9.arm_and_task(np.random.default_rng(1))["params"]), 1.0,
                              [0.0, 0.1], "by hand")
+
+
+@pytest.mark.parametrize("student_id", ["course-check", "wkmqmklst", "24uvfq02m"])
+def test_simulated_tasks_saturate_for_ids_whose_first_draw_did_not(student_id):
+    # these ids' first draws had Kp r below 1.5 u_max (the output hardly saturated and the anti-windup went
+    # untested in one of the simulator checks); arm_and_task draws again
+    redrawn = 0
+    for name, negative in (("test_pid_in_simulator_public", False), ("test_pid_in_simulator_hidden", True)):
+        first = lab9._draw_task(check_rng("lab9", student_id, name), negative)
+        task = lab9.arm_and_task(check_rng("lab9", student_id, name), negative=negative)
+        p = task["params"]
+        assert abs(p["Kp"] * task["r"]) > 1.5 * p["u_max"] and (task["r"] < 0) == negative
+        redrawn += first != task
+    assert redrawn >= 1
+
+
+def test_simulated_check_stops_at_the_first_torque_beyond_the_limit():
+    calls = []
+
+    def unlimited(params, state, r, y):                # the unlimited v: |u| > u_max from the first call
+        calls.append(y)
+        _, s = ref.pid_step(params, state, r, y)
+        return ref.pid_step(dict(params, u_max=math.inf), state, r, y)[0], s
+
+    for hidden in (False, True):
+        calls.clear()
+        result = _sim_check(unlimited, hidden=hidden)
+        assert not result.passed and "beyond the limit" in result.message
+        assert len(calls) == 1
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_disturbance_phase_is_long_enough_for_the_reference(seed):
+    # the phase is short (1.5 s) but not too short: the reference settles well inside SS_TOL, so the error
+    # limit is SS_TOL itself, not widened to twice the reference's own error
+    for name, negative in (("test_pid_in_simulator_public", False), ("test_pid_in_simulator_hidden", True)):
+        task = lab9.arm_and_task(check_rng("lab9", f"id{seed}", name), negative=negative)
+        t, theta, _ = lab9.simulate(task, ref.pid_step)
+        assert t[-1] == pytest.approx(lab9.PHASE + lab9.DISTURBED - lab9.DT)
+        assert abs(task["r"] - theta[-1]) < 0.25 * lab9.SS_TOL
