@@ -234,7 +234,7 @@ def execute_notebook(nb, namespace=None, *, cell_timeout=None):
     return ns, errors
 
 
-def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, forbid=(), fresh=False):
+def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, forbid=(), fresh=False, sent=None):
     """Call ``namespace[name](*args, **kwargs)`` and return ``("ok", plain_tree)`` or ``(kind, detail)``.
 
     The return value is encoded with :func:`autograder.plain.to_plain`; ``kind`` is one of
@@ -256,6 +256,10 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
     fresh : bool, optional
         ``args`` and ``kwargs`` belong to nobody else (just decoded from plain data, as in the
         sandbox): the function gets them without a defensive deep copy.
+    sent : list, optional
+        With ``fresh``: ``[args_tree, kwargs_tree]``, the plain data they were decoded from. The
+        input check then encodes the arguments once, after the call, and compares with it; only
+        when that differs is their state before the call rebuilt from it (a second decoding).
 
     Returns
     -------
@@ -273,17 +277,21 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
     else:  # the caller's objects: a function that changes its input must not change them
         args = copy.deepcopy(list(args))
         kwargs = copy.deepcopy(dict(kwargs))
-    try:
-        before = plain.to_plain([args, kwargs])
-    except plain.PlainError:
-        before = None
+    if not fresh:
+        sent = None
+    before = None
+    if sent is None:
+        try:
+            before = plain.to_plain([args, kwargs])
+        except plain.PlainError:
+            pass
     forbid = tuple(forbid) if watcher is not None else ()
     outcome = None
     try:
         with _alarm(timeout):
             value = watcher.run(name, forbid, fn, args, kwargs) if forbid else fn(*args, **kwargs)
             tree = plain.to_plain(value)
-            changed = _changed_arguments(fn, before, args, kwargs)  # under the alarm: student objects now
+            changed = _changed_arguments(fn, before, args, kwargs, sent)  # under the alarm: student objects now
     except _Timeout:
         outcome = "timeout", f"no result after {timeout:g} s (an endless loop, or a very slow computation?)"
     except plain.PlainError as exc:
@@ -309,16 +317,27 @@ def call_function(namespace, name, args, kwargs, timeout=None, *, watcher=None, 
     return outcome
 
 
-def _changed_arguments(fn, before, args, kwargs):
-    """Names of the arguments whose plain-data form differs from ``before`` (``[]`` when unknown)."""
-    if before is None:
+def _changed_arguments(fn, before, args, kwargs, sent=None):
+    """Names of the arguments whose plain-data form differs from ``before`` (``[]`` when unknown).
+
+    ``before`` may be ``None`` with ``sent`` given (see :func:`call_function`): the arguments are
+    unchanged when they encode to ``sent``; otherwise ``before`` is what ``sent`` decodes and encodes to.
+    """
+    if before is None and sent is None:
         return []
     try:
         after = plain.to_plain([args, kwargs])
-        if after == before:
+        if after == (before if before is not None else sent):
             return []
     except Exception:  # an argument replaced by something that is not plain data: it changed
         after = None
+    if before is None:
+        try:
+            before = plain.to_plain(plain.from_plain(sent))
+        except Exception:
+            return []
+        if after == before:
+            return []
     try:
         names = list(inspect.signature(fn).parameters)
     except (TypeError, ValueError):

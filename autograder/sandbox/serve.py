@@ -81,7 +81,8 @@ def _serve(sock, features):
         else:
             # the arguments were just decoded: no other object shares them
             status, value = runner.call_function(ns, name, args, kwargs, float(msg.get("timeout") or 10),
-                                                 watcher=watcher, forbid=forbid, fresh=True)
+                                                 watcher=watcher, forbid=forbid, fresh=True,
+                                                 sent=[msg.get("args"), msg.get("kwargs")])
         if os.getpid() != me:
             os._exit(0)
         reply = {"op": "result"}

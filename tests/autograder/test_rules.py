@@ -391,6 +391,47 @@ def test_an_input_changed_in_place_fails_with_a_message():
     assert mine == [{"k": 1.0}, 3.0]  # without fresh, the caller's own objects are never touched
 
 
+def test_the_input_check_from_the_sent_plain_data_agrees_with_the_full_one():
+    """In the sandbox the arguments arrive as plain data (sent): the check encodes them once, after
+    the call. Same verdict and names as encoding them before and after, on every kind of value."""
+    import json
+
+    import control as ct
+    import numpy as np
+    import sympy
+
+    from autograder import plain
+
+    ns = _ns('''
+        import numpy as np
+        def same(*args, **kwargs):
+            return 1.0
+        def poke(*args, **kwargs):
+            for a in list(args) + list(kwargs.values()):
+                if isinstance(a, np.ndarray) and a.size and a.dtype.kind in "fc":
+                    a.flat[0] += 1.0
+                elif isinstance(a, list) and a:
+                    a.append(a[0])
+                elif isinstance(a, dict):
+                    a["new"] = 1.0
+            return 1.0
+    ''')
+    values = [1.5, -0.0, 3, "x", None, True, (1, 2.0), [1.0, [2.0]], {"k": 1.0, "m": [2.0]}, 1 + 2j,
+              float("nan"), np.arange(3.0), np.arange(6, dtype=np.int32).reshape(2, 3), np.float32(2.5),
+              np.array([1 + 1j]), np.zeros((0, 2)), ct.tf([0.0, 1.0], [1.0, 2.0]), ct.tf([1.0], [1.0, 2.0], 0.1),
+              ct.ss([[0.0, 1.0], [-2.0, -3.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]]),
+              sympy.Symbol("s") + 1, np.array([np.nan, 1.0])]
+    for value in values:
+        for name in ("same", "poke"):
+            args, kwargs = [value, [1.0]], {"p": value}
+            sent = json.loads(json.dumps([plain.to_plain(args), plain.to_plain(kwargs)]))
+            full = runner.call_function(ns, name, plain.from_plain(sent[0]), plain.from_plain(sent[1]), fresh=True)
+            fast = runner.call_function(ns, name, plain.from_plain(sent[0]), plain.from_plain(sent[1]), fresh=True,
+                                        sent=sent)
+            assert fast == full, (name, value, fast, full)
+            assert (fast[0] == "changed its input") == (name == "poke"), (name, value, fast)
+
+
 def test_an_error_a_graded_function_raised_in_its_own_cell_reaches_its_checks():
     cell = '''
 closed_loop_poles([1.0], [1.0, 2.0], [1.0], "not a polynomial")
