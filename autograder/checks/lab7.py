@@ -73,9 +73,8 @@ from autograder.framework import check, expect_close, expect_equal, expect_true,
 from course.models import roger as R
 from course.models.direct_drive import overshoot_for_damping, step_metrics
 from course.models.roger import pd_torque
-from course.models.two_link_arm import forward_kinematics, wrap_angle
-from sim import Simulation, run
-from sim.controllers import ComputedTorquePD
+from course.models.two_link_arm import computed_torque, forward_kinematics, wrap_angle
+from sim import Simulation
 from sim.reach import LookAndReach
 from sim.roger import RogerScene
 
@@ -643,6 +642,64 @@ def _settled_time(kp, kd):
     return max(1.0, 1.2 * math.log(50.0 * (1 + zeta)) / slow + 0.3)
 
 
+def computed_torque_step(kp, kd, reference, i, seconds, dt=1e-3):
+    """Simulate one arm of Roger stepping to ``reference`` under the course's computed-torque PD.
+
+    The same simulation as ``sim.run(RogerScene(), ComputedTorquePD(scene.model, (kp, kp), (kd, kd),
+    reference, joints=(i, i + 1), n_dof=6), seconds, control_period=THEORY_PERIOD)`` (bit for bit: the
+    same readings, the same law ``tau = M(q) (kp wrap(ref - q) - kd qd) + V(q, qd)`` through
+    :func:`course.models.two_link_arm.computed_torque`, the same motor limits and steps), without the
+    runner's per-step sensor objects and recorder rows: the check reads only the two joint angles.
+
+    Parameters
+    ----------
+    kp, kd : float
+        Gains of both joints, 1/s^2 and 1/s.
+    reference : sequence of float, length 2
+        Setpoints of the shoulder and the elbow, rad.
+    i : int
+        Index of the arm's shoulder in ``course.models.roger.DOF_NAMES`` (2 left, 4 right).
+    seconds : float
+        Duration, s.
+    dt : float, optional
+        Physics step, s (the compensator acts at every step).
+
+    Returns
+    -------
+    time : numpy.ndarray, shape (n,)
+        Times of the readings, s.
+    actual : numpy.ndarray, shape (n, 2)
+        Shoulder and elbow angles read at those times, rad.
+
+    Examples
+    --------
+    >>> q0 = np.array(R.HOME)
+    >>> time, actual = computed_torque_step(36.0, 12.0, q0[2:4] + (0.5, -0.5), 2, 2.0)
+    >>> time.shape, actual.shape, bool(np.allclose(actual[-1], q0[2:4] + (0.5, -0.5), atol=1e-3))
+    ((2000,), (2000, 2), True)
+    """
+    scene = RogerScene()
+    arm = scene.model
+    scene.set_step(dt)
+    read, cycle = scene.read, scene.cycle
+    r1, r2 = float(reference[0]), float(reference[1])
+    pi, two_pi = math.pi, 2 * math.pi
+    n = int(round(seconds / dt))
+    shoulder, elbow = [], []
+    for _ in range(n):
+        q, qd = read()
+        x1, x2, v1, v2 = q[i], q[i + 1], qd[i], qd[i + 1]
+        # wrap_angle of the model, written out for floats (the per-step cost of this check)
+        acc = (kp * ((r1 - x1 + pi) % two_pi - pi) - kd * v1, kp * ((r2 - x2 + pi) % two_pi - pi) - kd * v2)
+        tau = computed_torque(arm, (x1, x2), (v1, v2), acc)
+        torques = [0.0] * 6
+        torques[i], torques[i + 1] = float(tau[0]), float(tau[1])
+        shoulder.append(x1)
+        elbow.append(x2)
+        cycle(torques, qd, dt)
+    return np.arange(n) * dt, np.column_stack((shoulder, elbow))
+
+
 _ZETA_SLACK = 1e-9
 _CLASSES = {"under": lambda z: z <= 0.8 + _ZETA_SLACK, "critical": lambda z: abs(z - 1.0) <= 1e-6,
             "over": lambda z: z >= 1.2 - _ZETA_SLACK}
@@ -675,20 +732,17 @@ def _check_damping(student, rng, side):
         pairs[case] = (kp, kd)
     for case, (kp, kd) in pairs.items():
         inputs = {"case": case, "kp": kp, "kd": kd}
-        scene = RogerScene()
         q0 = np.array(R.HOME)
-        ref = q0[i:i + 2] + step
-        ctrl = ComputedTorquePD(scene.model, (kp, kp), (kd, kd), ref, joints=(i, i + 1), n_dof=6)
         # the record ends 15 % + 0.25 s after the theory has settled: long enough to measure a settling
         # time up to the tolerance (5 % + 10 ms) past the theory's, and to see a response that never settles
         bound = _settled_time(kp, kd)
         settle = _theory(kp, kd, bound, 1e-3).settling_time
         seconds = min(bound, 1.15 * settle + 0.25)
-        rec = run(scene, ctrl, seconds, control_period=THEORY_PERIOD)
-        theory = _theory(kp, kd, float(rec.time[-1]) + 1e-3, 1e-3)
+        time, actual = computed_torque_step(kp, kd, q0[i:i + 2] + step, i, seconds)
+        theory = _theory(kp, kd, float(time[-1]) + 1e-3, 1e-3)
         for j, name in zip((i, i + 1), R.DOF_NAMES[i:i + 2]):
-            y = (rec.actual[:, j] - q0[j]) / step[j - i]
-            m = step_metrics(rec.time, y, final_value=1.0)
+            y = (actual[:, j - i] - q0[j]) / step[j - i]
+            m = step_metrics(time, y, final_value=1.0)
             expect_close(m.overshoot, theory.overshoot, rtol=0, atol=1.5,
                          what=f"{name}: measured overshoot (percent) against the theory for your gains",
                          inputs=inputs, function="damping_cases")

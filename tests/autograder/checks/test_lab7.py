@@ -137,3 +137,19 @@ def test_record_is_long_enough_to_settle(kp, kd):
 def test_choose_arm_accepts_either_arm_at_y_zero():
     tie_right = lambda x, y: "left" if y > 0 else "right"
     assert run(lab7.test_choose_arm_hidden, reference_namespace(choose_arm=tie_right))["passed"]
+
+
+@pytest.mark.parametrize("kp, kd, i", [(36.0, 4.8, 2), (9.0, 7.2, 4)])
+def test_damping_simulation_is_the_runner_with_the_course_compensator(kp, kd, i):
+    # the check's own loop must be the same simulation as sim.run with ComputedTorquePD, bit for bit
+    from sim import run as sim_run
+    from sim.controllers import ComputedTorquePD
+    from sim.roger import RogerScene
+
+    reference = np.array(R.HOME)[i:i + 2] + (0.55, -0.7)
+    scene = RogerScene()
+    rec = sim_run(scene, ComputedTorquePD(scene.model, (kp, kp), (kd, kd), reference, joints=(i, i + 1), n_dof=6),
+                  0.4, control_period=lab7.THEORY_PERIOD)
+    time, actual = lab7.computed_torque_step(kp, kd, reference, i, 0.4)
+    assert np.array_equal(time, rec.time)
+    assert np.array_equal(actual, rec.actual[:, i:i + 2])
