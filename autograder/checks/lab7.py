@@ -73,7 +73,7 @@ from autograder.framework import check, expect_close, expect_equal, expect_true,
 from course.models import roger as R
 from course.models.direct_drive import overshoot_for_damping, step_metrics
 from course.models.roger import pd_torque
-from course.models.two_link_arm import computed_torque, forward_kinematics, wrap_angle
+from course.models.two_link_arm import forward_kinematics, wrap_angle
 from sim import Simulation
 from sim.reach import LookAndReach
 from sim.roger import RogerScene
@@ -647,9 +647,10 @@ def computed_torque_step(kp, kd, reference, i, seconds, dt=1e-3):
 
     The same simulation as ``sim.run(RogerScene(), ComputedTorquePD(scene.model, (kp, kp), (kd, kd),
     reference, joints=(i, i + 1), n_dof=6), seconds, control_period=THEORY_PERIOD)`` (bit for bit: the
-    same readings, the same law ``tau = M(q) (kp wrap(ref - q) - kd qd) + V(q, qd)`` through
+    same readings, the same law ``tau = M(q) (kp wrap(ref - q) - kd qd) + V(q, qd)`` as
     :func:`course.models.two_link_arm.computed_torque`, the same motor limits and steps), without the
-    runner's per-step sensor objects and recorder rows: the check reads only the two joint angles.
+    runner's per-step sensor objects and recorder rows and with the arm's constant products computed
+    once: the check reads only the two joint angles, and this loop is most of its cost.
 
     Parameters
     ----------
@@ -684,16 +685,27 @@ def computed_torque_step(kp, kd, reference, i, seconds, dt=1e-3):
     read, cycle = scene.read, scene.cycle
     r1, r2 = float(reference[0]), float(reference[1])
     pi, two_pi = math.pi, 2 * math.pi
+    # computed_torque's M(q) and V(q, qd) with its pose-independent products taken out of the loop,
+    # each grouped as computed_torque groups it (the same rounding; the test against sim.run proves it)
+    a22, i1, i2 = arm.l2 ** 2 * arm.m2, arm.i1, arm.i2
+    m22 = a22 + i2
+    k12, k11, kh = arm.l1 * arm.l2 * arm.m2, 2 * arm.l1 * arm.l2 * arm.m2, arm.m2 * arm.l1 * arm.l2
+    a11 = arm.l1 ** 2 * (arm.m1 + arm.m2)
     n = int(round(seconds / dt))
     shoulder, elbow = [], []
     for _ in range(n):
         q, qd = read()
-        x1, x2, v1, v2 = q[i], q[i + 1], qd[i], qd[i + 1]
-        # wrap_angle of the model, written out for floats (the per-step cost of this check)
-        acc = (kp * ((r1 - x1 + pi) % two_pi - pi) - kd * v1, kp * ((r2 - x2 + pi) % two_pi - pi) - kd * v2)
-        tau = computed_torque(arm, (x1, x2), (v1, v2), acc)
+        x1, x2, w1, w2 = q[i], q[i + 1], qd[i], qd[i + 1]
+        # the PD law in acceleration with the model's wrap_angle written out for floats
+        acc1 = kp * ((r1 - x1 + pi) % two_pi - pi) - kd * w1
+        acc2 = kp * ((r2 - x2 + pi) % two_pi - pi) - kd * w2
+        c2, s2 = math.cos(x2), math.sin(x2)
+        m12 = m22 + k12 * c2
+        m11 = a22 + k11 * c2 + a11 + i1 + i2
+        h = kh * s2
         torques = [0.0] * 6
-        torques[i], torques[i + 1] = float(tau[0]), float(tau[1])
+        torques[i] = m11 * acc1 + m12 * acc2 - h * (w2 ** 2 + 2 * w1 * w2)
+        torques[i + 1] = m12 * acc1 + m22 * acc2 + h * w1 ** 2
         shoulder.append(x1)
         elbow.append(x2)
         cycle(torques, qd, dt)
