@@ -7,6 +7,7 @@ It runs inside bubblewrap when available and never executes student code itself.
 from __future__ import annotations
 
 import gc
+import importlib
 import json
 import os
 import select
@@ -35,6 +36,41 @@ def _lab_mentions(labs_dir, word):
         return True
 
 
+def _lab_imports(labs_dir):
+    """The modules the released lab's notebooks import at the top level of a code cell (``import a.b``,
+    ``from a.b import c``: ``a.b``, and ``a.b.c`` in case ``c`` is a module), in the order they
+    appear; ``[]`` without a lab folder.
+
+    Every child would import them in its first cells; the zygote does it once instead.
+    """
+    import ast
+
+    names = []
+    for path in sorted(Path(labs_dir).glob("*.ipynb")) if labs_dir else []:
+        try:
+            cells = json.loads(path.read_text(encoding="utf-8")).get("cells", [])
+        except (OSError, ValueError, AttributeError):
+            continue
+        for cell in cells:
+            if not isinstance(cell, dict) or cell.get("cell_type") != "code":
+                continue
+            source = cell.get("source", "")
+            source = "".join(source) if isinstance(source, list) else str(source)
+            # IPython's line magics and shell lines (``%matplotlib inline``) are not Python
+            source = "\n".join("" if line.lstrip().startswith(("%", "!")) else line for line in source.splitlines())
+            try:
+                tree = ast.parse(source)
+            except (SyntaxError, ValueError):
+                continue  # other IPython syntax: its imports are the student's to pay
+            for node in tree.body:  # a cell's own imports; those under an if or in a function may not run
+                if isinstance(node, ast.Import):
+                    names += [alias.name for alias in node.names]
+                elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+                    names += [node.module] + [f"{node.module}.{alias.name}" for alias in node.names
+                                              if alias.name != "*"]
+    return list(dict.fromkeys(names))
+
+
 def _kept_out(labs_dir=None):
     """The libraries the zygote leaves out for this lab: sympy unless a notebook of the lab mentions it.
 
@@ -58,6 +94,13 @@ def _preload(labs_dir=None):
         try:
             __import__(name)
         except Exception:
+            pass
+    for name in _lab_imports(labs_dir):
+        if name.split(".")[0] in kept_out or name in sys.modules:
+            continue
+        try:
+            importlib.import_module(name)
+        except Exception:  # a name imported from a module, not a module (or one that fails: the child says so)
             pass
     try:  # every lab forbids course.models in graded functions: its modules are loaded once, here
         from autograder.rules import _import_all

@@ -32,3 +32,14 @@ def test_the_user_s_matplotlib_font_list_is_bound_read_only_into_the_zygote(tmp_
     assert cmd[i - 1] == "--ro-bind" and cmd[i + 1] == "/tmp/.mpl/fontlist-v390.json"
     assert cmd.index("--tmpfs") < cmd.index("--dir") < i  # on the private /tmp, in a folder made for it
     assert bwrap._zygote_env()["MPLCONFIGDIR"] == "/tmp/.mpl"
+
+
+def test_the_zygote_imports_what_the_lab_s_cells_import_at_their_top_level(tmp_path):
+    assert "sim.roger" in zygote._lab_imports(ROOT / "labs" / "lab7")
+    assert "numpy" in zygote._lab_imports(ROOT / "labs" / "lab1")  # after the cell's %matplotlib line
+    cell = {"cell_type": "code", "source": ["%matplotlib inline\n", "import json.decoder\n",
+                                            "from os import path, sep\n", "if False:\n", "    import tkinter\n"]}
+    (tmp_path / "lab.ipynb").write_text(__import__("json").dumps({"cells": [cell, {"cell_type": "code",
+                                                                                    "source": "x = (\n"}]}))
+    assert zygote._lab_imports(tmp_path) == ["json.decoder", "os", "os.path", "os.sep"]
+    assert zygote._lab_imports(None) == []
