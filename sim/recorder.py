@@ -8,6 +8,10 @@ import numpy as np
 __all__ = ["Recorder"]
 
 
+#: What a row holds, in order (see :meth:`Recorder.append`).
+_COLUMNS = ("time", "actual", "velocity", "reference", "torque", "probes")
+
+
 class Recorder:
     """The time history of a simulation run, one row per step.
 
@@ -115,32 +119,34 @@ class Recorder:
     def __len__(self):
         return len(self.rows)
 
-    def _build(self):
-        if self._arrays is None:
-            n, m = len(self.rows), len(self.dof_names)
-            nan = [float("nan")] * m
-            cols = list(zip(*self.rows)) if self.rows else [()] * 6
-            self._arrays = {
-                "time": np.array(cols[0], dtype=float).reshape(n),
-                "actual": np.array(cols[1], dtype=float).reshape(n, m),
-                "velocity": np.array(cols[2], dtype=float).reshape(n, m),
-                "reference": np.array([nan if r is None else r for r in cols[3]],
-                                      dtype=float).reshape(n, m),
-                "torque": np.array(cols[4], dtype=float).reshape(n, m),
-                "probes": np.array(cols[5], dtype=float).reshape(n, len(self.probe_names)),
-            }
-        return self._arrays
+    def _build(self, key):
+        # one column at a time, when first read: a check reading the angles alone does not pay
+        # for converting the other five (3-5 us a row each)
+        arrays = self._arrays
+        if arrays is None:
+            arrays = self._arrays = {}
+        out = arrays.get(key)
+        if out is None:
+            i = _COLUMNS.index(key)
+            n, rows = len(self.rows), self.rows
+            width = 1 if key == "time" else (len(self.probe_names) if key == "probes" else len(self.dof_names))
+            values = [r[i] for r in rows]
+            if key == "reference":
+                nan = [float("nan")] * width
+                values = [nan if v is None else v for v in values]
+            out = arrays[key] = np.array(values, dtype=float).reshape((n,) if key == "time" else (n, width))
+        return out
 
-    time = property(lambda self: self._build()["time"])
-    actual = property(lambda self: self._build()["actual"])
-    velocity = property(lambda self: self._build()["velocity"])
-    reference = property(lambda self: self._build()["reference"])
-    torque = property(lambda self: self._build()["torque"])
+    time = property(lambda self: self._build("time"))
+    actual = property(lambda self: self._build("actual"))
+    velocity = property(lambda self: self._build("velocity"))
+    reference = property(lambda self: self._build("reference"))
+    torque = property(lambda self: self._build("torque"))
     error = property(lambda self: self.reference - self.actual)
 
     @property
     def probes(self):
-        p = self._build()["probes"]
+        p = self._build("probes")
         return {name: p[:, i] for i, name in enumerate(self.probe_names)}
 
     def column(self, dof):
@@ -203,7 +209,7 @@ class Recorder:
                        f"{name}_error_{unit}", f"{name}_torque_{tu}"]
         header += [f"{n}_{u}" if u else n for n, u in zip(self.probe_names, self.probe_units)]
         ref, act, err, tau = self.reference, self.actual, self.error, self.torque
-        probes = self._build()["probes"]
+        probes = self._build("probes")
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(header)
