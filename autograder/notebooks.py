@@ -68,8 +68,12 @@ def read_notebook(source):
                 cell["source"] = "".join(str(s) for s in cell["source"])
         nb = Node.wrap(raw)
     else:
-        import nbformat
+        # an old format, rare: nbformat upgrades it. Its validator would import a grammar it never
+        # uses here (1.3 s of CPU, see course.startup); the sandbox's zygote does not import nbformat
+        from course.startup import without_slow_imports
 
+        with without_slow_imports():
+            import nbformat
         try:
             nb = nbformat.reads(text, as_version=4)
         except Exception as exc:

@@ -145,10 +145,8 @@ def _preload(labs_dir=None):
 
         runner.read_notebook(b'{"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": '
                              b'[{"cell_type": "code", "source": "", "metadata": {}, "outputs": [], "execution_count": null}]}')
-        # an old-format notebook goes through nbformat: import and warm it here, not in each child's first seconds
-        runner.read_notebook(b'{"nbformat": 3, "nbformat_minor": 0, "metadata": {}, "worksheets": [{"metadata": {}, '
-                             b'"cells": [{"cell_type": "code", "input": "", "language": "python", "metadata": {}, '
-                             b'"outputs": []}]}]}')
+        # not nbformat, which only an old-format notebook needs (0.3 s here, at the start of every run;
+        # a child given one imports it then, without its slow grammar: autograder.notebooks)
     except Exception:
         pass
 
