@@ -100,14 +100,18 @@ def _descendants(pid):
 
 
 def _pss_kib(pid):
+    """A process's PSS in KiB; 0 when it has ended (or holds no memory any more: a zombie); ``None``
+    when it cannot be read (permission)."""
     try:
         with open(f"/proc/{pid}/smaps_rollup") as fh:
             for line in fh:
                 if line.startswith("Pss:"):
                     return int(line.split()[1])
+    except (FileNotFoundError, ProcessLookupError):
+        return 0
     except (OSError, ValueError, IndexError):
         return None
-    return None
+    return 0  # no memory map left: the process is exiting
 
 
 class PeakPss:
@@ -258,7 +262,7 @@ def main(argv=None):
         print(f"{r['lab']:8s} {r['n']:4d} {r['nbgrader']:14.3f} {r['course']:12.3f} {r['ratio']:6.1f} "
               f"{'agree' if r['agree'] else 'DIFFER':>8s} {r['peak_mb']:11.0f}")
     if any(r["unreadable"] for r in rows):
-        print(f"(up to {max(r['unreadable'] for r in rows)} processes' PSS could not be read (another uid inside "
+        print(f"(up to {max(r['unreadable'] for r in rows)} processes' PSS could not be read (no permission to read "
               "the sandbox) and are not counted)")
     print(f"peak_pss_mb: {max(r['peak_mb'] for r in rows):.0f}")
     print(f"speedup_vs_nbgrader: {min(r['ratio'] for r in rows):.1f}")
