@@ -410,11 +410,17 @@ def grade_batch(lab, submissions, out, *, root=None, jobs=None, scheduler=None, 
         grader.close()
     if bar is not None:
         bar.close()
-    gb_thread.finish()
+    try:
+        gb_thread.finish()
+        gb_error = None
+    except Exception as exc:  # the result files are complete: write what derives from them, then say so
+        gb_error = exc
     write_grades_csv(out, results)
     from autograder import lms, report
 
     report.write_report(out, lab, {sid: results[sid] for sid, _ in subs if sid in results})
+    if gb_error is not None:
+        raise gradebook.GradebookError(f"the gradebook {db} was not updated: {gb_error}") from gb_error
     lms.write_lms_csv(db, (course or out) / "grades-lms.csv")
     if lost:
         log(f"{len(lost)} submission(s) were not graded because a grading process died; run again to grade them")

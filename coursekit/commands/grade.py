@@ -41,7 +41,7 @@ def run(args):
     use_bwrap = False if args.no_bwrap else None
     if use_bwrap is None and not bwrap_path():
         print("course grade: bubblewrap (bwrap) is not installed: grading with resource limits only")
-    from autograder import discovery, resume
+    from autograder import discovery, gradebook, resume
 
     try:
         registry.check_module_path(args.lab, args.root)  # the checks are imported while the zygote starts
@@ -56,6 +56,11 @@ def run(args):
     except (discovery.SubmissionLayoutError, resume.OutFolderError) as exc:
         print(f"course grade: {exc}")
         return 2
+    except gradebook.GradebookError as exc:
+        print(f"course grade: {exc}\nThe results, grades.csv, the feedback pages and the report are written; "
+              "run the same command again once the gradebook is fixed (it records every result, and "
+              "regrades nothing that is unchanged).")
+        return 1
     results = summary["results"]
     statuses = {}
     for rec in results.values():

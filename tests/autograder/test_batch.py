@@ -69,6 +69,36 @@ def test_batch_outputs_and_resume(submissions, tmp_path):
     assert {p.name: p.read_bytes() for p in (out / "results").iterdir()} == before
 
 
+def test_a_gradebook_that_cannot_be_written_is_said_loudly_and_loses_no_result(submissions, tmp_path, capsys):
+    import sqlite3
+
+    from autograder import nbgrader_db
+    from coursekit.cli import main
+
+    out = tmp_path / "out"
+    out.mkdir()
+    nbgrader_db.open_gradebook(out / "gradebook.db").close()
+    conn = sqlite3.connect(out / "gradebook.db")
+    conn.execute("UPDATE alembic_version SET version_num = 'aaaa'")  # another nbgrader's schema
+    conn.commit()
+    conn.close()
+    argv = ["grade", "toylab", str(submissions), "--out", str(out), "--root", str(TOY), "--jobs", "2", "--quiet"]
+    assert main(argv) == 1
+    said = capsys.readouterr().out
+    assert "the gradebook" in said and "was not updated" in said and "nbgrader db upgrade" in said
+    rows = {r["student_id"]: r for r in csv.DictReader(open(out / "grades.csv", encoding="utf-8"))}
+    assert {k: float(r["score"]) for k, r in rows.items()} == {k: v[0] for k, v in EXPECTED.items()}
+    assert (out / "report.md").is_file() and len(list((out / "results").iterdir())) == len(EXPECTED)
+    # the gradebook fixed (here: a new one), the same command records every result and grades nothing again
+    (out / "gradebook.db").unlink()
+    assert main(argv) == 0
+    assert "5 of 5 submissions unchanged" in capsys.readouterr().out
+    conn = nbgrader_db.open_gradebook(out / "gradebook.db")
+    scores = {sid: raw for (_lab, sid), (raw, _pen) in nbgrader_db.submission_scores(conn).items()}
+    conn.close()
+    assert scores == {k: v[0] for k, v in EXPECTED.items()}
+
+
 def test_dask_local_cluster_gives_the_same_grades(submissions, tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     from autograder.grading import close_cached_graders
