@@ -21,8 +21,7 @@ from autograder.sandbox.linux import PR_SET_PDEATHSIG, _prctl
 
 
 PRELOAD = ("numpy", "scipy", "scipy.signal", "scipy.linalg", "scipy.optimize", "scipy.integrate", "control",
-           "matplotlib", "matplotlib.pyplot", "sympy", "pymunk", "course", "course.seeding", "course.labtools",
-           "course.diagrams.roger", "sim",
+           "matplotlib", "matplotlib.pyplot", "sympy", "pymunk", "course", "sim",
            "autograder.runner", "autograder.plain", "autograder.notebook")
 
 
