@@ -28,6 +28,7 @@ def _fork_workers(grader, lab, root, limits, load):
             code = 0
             try:
                 _prctl(PR_SET_PDEATHSIG, 9)
+                _pin(i, grader.jobs)
                 # what this worker inherited stays out of its collector's walks, which would
                 # write to (and so copy) every inherited page
                 gc.freeze()
@@ -65,6 +66,24 @@ def _fork_workers(grader, lab, root, limits, load):
         child_conn.close()
         workers.append((pid, parent_conn))
     return workers
+
+
+def _pin(index, jobs):
+    """Keep grading process ``index`` of ``jobs`` on one CPU of its own, when there are enough.
+
+    A worker and its sandboxed child take turns, one call and its answer at a time (hundreds of
+    calls a submission in the simulator labs). On one CPU each turn is a plain switch; on two, each
+    is a wake-up of the other CPU, which on a virtual machine costs about five times the CPU (a
+    round trip over the socket: 17 against 86 us of the caller's CPU, 32 against 192 us of wall time).
+    The child runs on its worker's CPUs (``cpus`` in the spawn request). With one worker, or more
+    workers than CPUs, nothing is pinned: the scheduler places them.
+    """
+    try:
+        cpus = sorted(os.sched_getaffinity(0))
+        if 2 <= jobs <= len(cpus):
+            os.sched_setaffinity(0, {cpus[index]})
+    except (AttributeError, OSError):
+        pass
 
 
 def _dispatch(workers, todo, record):

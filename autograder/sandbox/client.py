@@ -96,7 +96,9 @@ class Sandbox:
             self._counter += 1
             token = f"{os.getpid()}-{self._counter}"  # unique across grader processes sharing this zygote
             req = {"op": "spawn", "token": token, "slot": int(slot), "limits": limits.to_dict(),
-                   "labs_dir": str(self.labs_dir) if self.labs_dir else None}
+                   "labs_dir": str(self.labs_dir) if self.labs_dir else None,
+                   # the child runs on this process's CPUs: see autograder.pool._pin
+                   "cpus": sorted(os.sched_getaffinity(0))}
             try:
                 socket.send_fds(self._ctl, [json.dumps(req).encode()], [data_c.fileno(), stat_c.fileno()])
             finally:

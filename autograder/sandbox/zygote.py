@@ -189,6 +189,7 @@ def zygote_main():
             pid = os.fork()
             if pid == 0:
                 try:
+                    _run_on(req.get("cpus"))
                     _monitor(req, fds, ctl, in_bwrap)
                 except BaseException:
                     import traceback
@@ -222,6 +223,22 @@ def zygote_main():
         except ProcessLookupError:
             pass
     _reap(children, block=True)
+
+
+def _run_on(cpus):
+    """Keep this process (and what it forks) on ``cpus``, the CPUs of the grader that asked for it.
+
+    A child and its grader take turns (a call, its answer), so on one CPU they lose no parallelism,
+    and each turn is a switch on that CPU instead of a wake-up of another one (on a virtual machine
+    that costs about five times the CPU; see :func:`autograder.pool._pin`). Best effort: CPUs
+    this process may not use are dropped.
+    """
+    try:
+        wanted = {int(c) for c in cpus} & os.sched_getaffinity(0) if isinstance(cpus, list) else set()
+        if wanted:
+            os.sched_setaffinity(0, wanted)
+    except (OSError, ValueError, TypeError):
+        pass
 
 
 def _reap(children, block=False):

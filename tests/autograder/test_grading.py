@@ -198,3 +198,18 @@ def test_a_begun_submission_that_is_not_graded_next_is_discarded(grader):
     grader.grade("a", nb, "toylab.ipynb", following=("b", other))
     grader.discard_pending()
     assert grader._pending is None and grader._slots.qsize() == grader.jobs
+
+
+def test_a_child_runs_on_the_cpus_of_the_grader_that_asked_for_it(grader):
+    # autograder.pool pins each worker to a CPU; the child it asks for must run there too (the two
+    # take turns, and a turn on one CPU is a switch, not a wake-up of the other CPU)
+    allowed = os.sched_getaffinity(0)
+    one = max(allowed)
+    try:
+        os.sched_setaffinity(0, {one})
+        pinned = probe(grader, "import os\nresult = 'cpus=%s' % sorted(os.sched_getaffinity(0))")
+    finally:
+        os.sched_setaffinity(0, allowed)
+    assert f"cpus={[one]}" in pinned
+    unpinned = probe(grader, "import os\nresult = 'cpus=%s' % sorted(os.sched_getaffinity(0))")
+    assert f"cpus={sorted(allowed)}" in unpinned

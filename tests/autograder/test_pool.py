@@ -117,3 +117,29 @@ def test_the_submission_a_dead_worker_held_is_graded_by_another():
     lost = pool._dispatch(_fake_workers(2, die_on={"s0"}, pause=0.02), todo, lambda result, sid: recorded.append(sid))
     assert lost == ["s0"]  # s1 was held by the worker that died on s0: graded elsewhere, not lost
     assert sorted(recorded) == [f"s{i}" for i in range(1, 8)]
+
+
+def _affinity_after_pin(index, jobs):
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        try:
+            pool._pin(index, jobs)
+            os.write(write, ",".join(map(str, sorted(os.sched_getaffinity(0)))).encode())
+        finally:
+            os._exit(0)
+    os.close(write)
+    got = os.read(read, 4096).decode()
+    os.close(read)
+    os.waitpid(pid, 0)
+    return [int(c) for c in got.split(",")]
+
+
+def test_each_worker_gets_a_cpu_of_its_own_when_there_are_enough():
+    cpus = sorted(os.sched_getaffinity(0))
+    if len(cpus) >= 2:
+        assert _affinity_after_pin(0, 2) == [cpus[0]]
+        assert _affinity_after_pin(1, 2) == [cpus[1]]
+    # one worker, or more workers than CPUs: the scheduler places them
+    assert _affinity_after_pin(0, 1) == cpus
+    assert _affinity_after_pin(0, len(cpus) + 1) == cpus
