@@ -11,6 +11,7 @@ import copy
 import inspect
 import os
 import signal
+import _signal
 import threading
 import traceback
 
@@ -95,21 +96,37 @@ def keep_alarm_handler():
     signal.signal(signal.SIGALRM, _on_alarm)
 
 
-@contextlib.contextmanager
-def _alarm(seconds):
-    """Interrupt the block after ``seconds`` of wall time (main thread only; otherwise no limit)."""
-    if not seconds or threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    # installed for good (keep_alarm_handler) or by this block, and then put back afterwards
-    old = None if signal.getsignal(signal.SIGALRM) is _on_alarm else signal.signal(signal.SIGALRM, _on_alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        if old is not None:
-            signal.signal(signal.SIGALRM, old)
+class _alarm:
+    """Interrupt the block after ``seconds`` of wall time (main thread only; otherwise no limit).
+
+    A class, not a generator, and ``_signal`` itself: this runs around every graded call (hundreds
+    a submission in the simulator labs), and the ``signal`` module's wrappers turn each handler they
+    read into an enum first. The handler is checked on every entry: a student may have replaced it.
+    """
+    __slots__ = ("seconds", "old")
+
+    def __init__(self, seconds):
+        self.seconds = seconds if seconds and threading.current_thread() is threading.main_thread() else None
+        self.old = None
+
+    def __enter__(self):
+        if self.seconds is None:
+            return self
+        # installed for good (keep_alarm_handler) or by this block, and then put back afterwards
+        if _signal.getsignal(_SIGALRM) is not _on_alarm:
+            self.old = _signal.signal(_SIGALRM, _on_alarm)
+        _signal.setitimer(_ITIMER_REAL, self.seconds)
+        return self
+
+    def __exit__(self, *exc):
+        if self.seconds is not None:
+            _signal.setitimer(_ITIMER_REAL, 0)
+            if self.old is not None:
+                _signal.signal(_SIGALRM, self.old)
+        return False
+
+
+_SIGALRM, _ITIMER_REAL = int(signal.SIGALRM), signal.ITIMER_REAL
 
 
 #: What a graded run leaves out of matplotlib: the layout pass and the window. Neither changes a

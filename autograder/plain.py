@@ -277,15 +277,20 @@ _DECODE_DTYPES = {code: (dtype, dtype.newbyteorder("="))
 
 
 def _dec_array(node):
-    if not (isinstance(node, dict) and {"dtype", "shape", "b64"} <= set(node)):
+    # on every array of every call, both ways: plain checks, one pass each
+    if not (isinstance(node, dict) and "dtype" in node and "shape" in node and "b64" in node):
         raise PlainError("malformed array")
     code, shape, data = node["dtype"], node["shape"], node["b64"]
-    if code not in _DTYPES or type(shape) is not list or type(data) is not str:
+    if type(code) is not str or code not in _DTYPES or type(shape) is not list or type(data) is not str:
         raise PlainError("malformed array")
-    if len(shape) > 32 or not all(type(n) is int and 0 <= n for n in shape):
+    if len(shape) > 32:
         raise PlainError("malformed array shape")
+    count = 1
+    for n in shape:
+        if type(n) is not int or n < 0:
+            raise PlainError("malformed array shape")
+        count *= n
     dtype, native = _DECODE_DTYPES[code]
-    count = math.prod(shape)
     if count * dtype.itemsize > LIMITS["array_bytes"]:
         raise PlainError("array too large")
     try:
